@@ -59,7 +59,7 @@ int cmd_accuracy(const std::vector<std::string>& args) {
   double tolerance = 0.0;
   int seeds = 0;
   double t_flow = 0.0;
-  opts.add_options()("help,h", "this help")("full", "the long study of docs/accuracy.md (about an hour on one core)")(
+  opts.add_options()("help,h", "this help")("full", "the long study of docs/accuracy.md (15 to 20 minutes on one core)")(
       "json", "print the results as JSON instead of the table")("plots", po::value(&plots),
                                                                  "write a work-precision diagram (gnuplot) into DIR")(
       "tolerance", po::value(&tolerance),

@@ -15,6 +15,7 @@
 #include "libanalysis/report/plots.hpp"
 #include "libanalysis/report/read_run.hpp"
 #include "libanalysis/report/text.hpp"
+#include "libsim/io/probe.hpp"
 
 namespace po = boost::program_options;
 
@@ -65,7 +66,18 @@ int cmd_analyze(const std::vector<std::string>& args) {
   const bool json = vm.count("json") > 0;
 
   std::vector<rep::RunInput> inputs;
-  for (const auto& r : runs) inputs.push_back(rep::read_run(r));
+  for (const auto& r : runs) {
+    // First in a child (sim::probe_read), with the first and last snapshot
+    // frames, which are otherwise loaded on demand.
+    sim::probe_read(r, [&] {
+      const rep::RunInput in = rep::read_run(r);
+      if (const std::size_t frames = in.snapshot_time.size(); frames > 0 && in.snapshot_positions) {
+        (void)in.snapshot_positions(0);
+        (void)in.snapshot_positions(frames - 1);
+      }
+    });
+    inputs.push_back(rep::read_run(r));
+  }
 
   rep::PlotOptions po_;
   std::vector<std::string> prefixes;

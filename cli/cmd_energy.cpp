@@ -6,7 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
-#include "libsim/io/run_file.hpp"
+#include "cli/safe_read.hpp"
 
 namespace po = boost::program_options;
 
@@ -43,7 +43,7 @@ int cmd_energy(const std::vector<std::string>& args) {
     start = comma + 1;
   }
   std::vector<sim::RunData> data;
-  for (const auto& r : runs) data.push_back(sim::read_run_file(r));
+  for (const auto& r : runs) data.push_back(read_run_file_safely(r));
   std::printf("%10s", "t");
   for (const auto& d : data) {
     const auto it = d.scene.find("scene.name");

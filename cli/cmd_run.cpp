@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
 #include "cli/progress.hpp"
+#include "cli/safe_read.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/integrate/stability.hpp"
 #include "libsim/io/checkpoint.hpp"
@@ -57,12 +58,12 @@ int cmd_run(const std::vector<std::string>& args) {
   if (!resume) {
     scene = sim::load_scene(scene_path, sets);
   } else if (fs::exists(ckpt)) {
-    from = sim::read_checkpoint_info(ckpt);
+    from = read_checkpoint_info_safely(ckpt);
     scene = sim::parse_scene_text(from->scene_text, "the checkpoint '" + ckpt + "'");
   } else if (fs::exists(partial)) {
-    scene = sim::parse_scene_text(sim::read_run_file(partial).scene_text, "'" + partial + "'");
+    scene = sim::parse_scene_text(read_run_file_safely(partial).scene_text, "'" + partial + "'");
   } else if (fs::exists(out)) {
-    const sim::RunData d = sim::read_run_file(out);
+    const sim::RunData d = read_run_file_safely(out);
     std::fprintf(stderr, "granflow run: '%s' is finished (%s at t = %g); nothing to resume\n", out.c_str(),
                  d.end.c_str(), d.energy_time.empty() ? 0.0 : d.energy_time.back());
     return 0;
@@ -75,7 +76,7 @@ int cmd_run(const std::vector<std::string>& args) {
   if (dt_check.verdict != sim::DtVerdict::ok && !resume)
     std::fprintf(stderr, "granflow run: warning: %s\n", dt_check.warning().c_str());
   sim::Run run(scene);
-  if (from) sim::restore_checkpoint(ckpt, run);
+  if (from) restore_checkpoint_safely(ckpt, run);
   std::unique_ptr<sim::RunFileWriter> writer_owner =
       from ? std::make_unique<sim::RunFileWriter>(out, run, *from)
            : std::make_unique<sim::RunFileWriter>(out, run, vm.count("force") > 0 || resume);

@@ -40,7 +40,7 @@ void add_common(po::options_description& d, Common& c) {
       "plots", po::value(&c.plots), "DIR for the figures (gnuplot: PNG and SVG, with their scripts and data)")(
       "seed", po::value(&c.seed), "the study's seed; every task's seed derives from it and the task's id (default 1)")(
       "reference", po::value(&c.reference), "the paper's results (default datasets/reference/paper.ini)")(
-      "set", po::value(&c.sets)->composing(), "a scene key for every run: section.key=value (repeatable)")(
+      "set", po::value(&c.sets)->composing(), "a scene key for every run: section.key=value (repeatable; the study's own keys win)")(
       "quiet,q", "no progress on stderr");
 }
 
@@ -206,7 +206,7 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
       "seeds each: onset of clustering or censoring, clustered or not, cluster length l and height h; then beta, "
       "beta', L_c with intervals and the survival of uniform flow per L.\n\nThe default is small (L 125.25,250.5,501; "
       "rho 0.75; 2 seeds; t_end 3000: minutes). --paper: L 250.5,501,1002,2004; rho 0.75,1; 5 seeds; t_end 10000 (about "
-      "ten CPU-hours here; docs/results.md).\n\nOptions");
+      "seven CPU-hours here; docs/results.md).\n\nOptions");
   Common c;
   add_common(opts, c);
   opts.add_options()("L", po::value<std::string>(), "system sizes, each 1.002 n_s (default 125.25,250.5,501)")(

@@ -15,7 +15,8 @@ add_library(granflow_sim
   study/accuracy.cpp
   io/h5.cpp
   io/run_file.cpp
-  io/checkpoint.cpp)
+  io/checkpoint.cpp
+  io/probe.cpp)
 add_library(granflow::sim ALIAS granflow_sim)
 set_target_properties(granflow_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME granflow_sim)
 target_include_directories(granflow_sim PUBLIC

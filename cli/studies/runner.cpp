@@ -55,8 +55,9 @@ using Clock = std::chrono::steady_clock;
 
 std::string task_path(const std::string& dir, const Task& t) { return dir + "/tasks/" + t.id + ".txt"; }
 
-// Bumped whenever a study's result layout changes, so older task files are
-// refused (as "other inputs") instead of being misread.
+// Bumped when the task file layout changes for every study, so older task
+// files are refused (as "other inputs") instead of being misread; a study
+// whose own result layout changes puts its own version into its task input.
 constexpr const char* kResultFormat = "granflow studies result format 1\n";
 std::string input_hash(const Task& t) { return hex64(fnv1a(kResultFormat + t.input)); }
 

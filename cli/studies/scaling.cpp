@@ -108,9 +108,24 @@ Record analyse_run(const ScalingOptions& o, const sim::Scene& sc) {
   } else {
     onset.t_end = t_end;
   }
+  // The cluster's geometry over the snapshots after t_from.
+  std::vector<analysis::Cluster> after;
+  for (std::size_t k = 0; k < sink.time.size(); ++k)
+    if (sink.time[k] >= t_from - 1e-9) after.push_back(sink.clusters[k]);
+  const analysis::ClusterSummary cs = analysis::summarise_clusters(after);
+  // Clustered: the flux has a line above red noise (a cluster passing x = L/2
+  // once per lap), or an onset was located and the geometric test (its own
+  // false-alarm bound per snapshot) finds a cluster in at least half the
+  // snapshots after it. The second rule keeps a cluster whose speed wanders
+  // (a broad spectral line, p just above alpha) from being called uniform.
+  const bool periodic = clustered;
+  const bool geometric = !onset.censored && cs.snapshots > 0 && 2 * cs.found >= cs.snapshots;
+  clustered = periodic || geometric;
+  r.set("periodic", periodic);
+  r.set("geometric", geometric);
   r.set("clustered", clustered);
-  // Periodic flux but no onset after the reference window: the cluster was
-  // there before it ended, so the uniform flow's lifetime is unknown (below
+  // Clustered but no onset after the reference window: the cluster was there
+  // before it ended, so the uniform flow's lifetime is unknown (below
   // reference_end); such a run is left out of the survival curve, as
   // `granflow analyze` does.
   r.set("clustered_early", clustered && onset.censored);
@@ -122,18 +137,13 @@ Record analyse_run(const ScalingOptions& o, const sim::Scene& sc) {
   const analysis::Lifetime life = analysis::uniform_flow_lifetime(onset, 0.0);
   r.set("lifetime", onset.censored ? t_end : life.time);
   r.set("lifetime_observed", onset.censored ? 0 : life.observed);
-  // The cluster's geometry over the snapshots after t_from (only once the flux says there is one).
-  std::vector<analysis::Cluster> after;
-  for (std::size_t k = 0; k < sink.time.size(); ++k)
-    if (sink.time[k] >= t_from - 1e-9) after.push_back(sink.clusters[k]);
-  const analysis::ClusterSummary cs = analysis::summarise_clusters(after);
   r.set("snapshots", cs.snapshots);
   r.set("found", cs.found);
-  r.set("l", clustered ? cs.mean_length : NAN);
-  r.set("l_error", clustered ? cs.length_error : NAN);
-  r.set("core_l", clustered ? cs.mean_core_length : NAN);
-  r.set("h", clustered ? cs.mean_height : NAN);
-  r.set("h_error", clustered ? cs.height_error : NAN);
+  r.set("l", cs.mean_length);  // NaN when no snapshot had a cluster; used only for clustered runs
+  r.set("l_error", cs.length_error);
+  r.set("core_l", cs.mean_core_length);
+  r.set("h", cs.mean_height);
+  r.set("h_error", cs.height_error);
   // mean E before and after the onset.
   const auto& en = run.energy();
   const double split = onset.censored ? t_end + 1.0 : onset.t_onset;
@@ -164,7 +174,7 @@ ScalingResult run_scaling(const ScalingOptions& in) {
         specs.push_back(sp);
         const std::string id = task_id(sp);
         tasks.push_back({id, sim::scene_text(run_scene(o, sp, task_seed(o.study.seed, id))) +
-                                 fmt("\n[scaling]\ntransient = %.17g\ndt_flux = %.17g\nreference_length = %.17g\n"
+                                 fmt("\n[scaling]\nresult_format = 2\ntransient = %.17g\ndt_flux = %.17g\nreference_length = %.17g\n"
                                      "onset_window = %.17g\ncluster = %.17g %.17g %.17g %.17g %.17g %.17g\n",
                                      o.transient, o.dt_flux, o.reference_length, o.onset_window,
                                      o.cluster.density.bin_width, o.cluster.density.smoothing,
@@ -190,6 +200,8 @@ ScalingResult run_scaling(const ScalingOptions& in) {
     x.end = rec.text("end");
     x.t_end = rec.real("t_end");
     x.clustered = rec.flag("clustered");
+    x.periodic = rec.flag("periodic");
+    x.geometric = rec.flag("geometric");
     x.clustered_early = rec.flag("clustered_early");
     x.reference_end = rec.real("reference_end");
     if (rec.has("p_red")) {
@@ -393,13 +405,17 @@ std::vector<Comparison> compare_scaling(const std::vector<ScalingPoint>& points,
 std::string scaling_table(const ScalingResult& r) {
   const auto& o = r.options;
   std::string out = fmt("Scaling: sin theta = %g, %d seeds per (L, rho), t_end = %g; onset from the flux variance (reference "
-                        "from t = %g); clustered when Phi(t) has a line above red noise (p <= 0.01)\n",
+                        "from t = %g); clustered when Phi(t) has a line above red noise (p_red <= 0.01: 'flux') or, after a located "
+                        "onset, a cluster is found in at least half the snapshots ('geom.')\n",
                         o.sin_theta, o.seeds, o.t_end, o.transient);
   Table runs({"L", "rho", "seed", "n", "end", "clustered", "p_red", "v_c", "t_onset", "l", "h", "found", "E before", "E after"});
   for (const auto& x : r.runs)
     runs.row({value_label(x.L), value_label(x.rho), std::to_string(x.seed_index), std::to_string(x.n),
-              x.end.substr(0, x.end.find(':')), x.clustered ? "yes" : "no", num(x.p_red, 2), num(x.v_c, 3),
-              x.clustered_early ? "early" : x.onset_censored ? "censored" : num(x.t_onset, 4), num(x.l, 3), num(x.h, 3),
+              x.end.substr(0, x.end.find(':')),
+              x.clustered ? (x.periodic && x.geometric ? "flux+geom." : x.periodic ? "flux" : "geom.") : "no",
+              num(x.p_red, 2), num(x.v_c, 3),
+              x.clustered_early ? "early" : x.onset_censored ? "censored" : num(x.t_onset, 4),
+              x.clustered ? num(x.l, 3) : "-", x.clustered ? num(x.h, 3) : "-",
               fmt("%zu/%zu", x.found, x.snapshots), num(x.E_before, 3), num(x.E_after, 3)});
   out += runs.text() + "\n";
   Table pts({"L", "rho", "n", "runs", "clustered", "onsets", "early", "median lifetime [CI]", "exp. mean [CI]", "l", "h"});
@@ -456,6 +472,8 @@ Json scaling_json(const ScalingResult& r) {
     y["end"] = x.end;
     y["t_end"] = x.t_end;
     y["clustered"] = x.clustered;
+    y["periodic"] = x.periodic;
+    y["geometric"] = x.geometric;
     y["clustered_early"] = x.clustered_early;
     y["reference_end"] = x.reference_end;
     y["p_red"] = x.p_red;

@@ -44,7 +44,9 @@ struct ScalingRun {
   std::int64_t n = 0;
   std::string end;
   double t_end = 0;
-  bool clustered = false;
+  bool clustered = false;        // periodic || geometric
+  bool periodic = false;         // the flux has a line above red noise (p_red <= 0.01)
+  bool geometric = false;        // onset located and a cluster in >= half the snapshots after it
   bool clustered_early = false;  // clustered before the onset reference window ended: lifetime unknown
   double reference_end = NAN;
   double p_red = NAN, period = NAN, v_c = NAN;

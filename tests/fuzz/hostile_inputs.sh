@@ -51,6 +51,8 @@ scene "list layout: too few x" "$SC/edge-list-short.ini"
 scene "contradictory: n = 20, rho = 0.5" "$SC/edge-contradictory-n-rho.ini"
 scene "contradictory: rho = 3 with alpha = 0" "$SC/edge-rho-too-high.ini"
 scene "box too small: n_s = 2" "$SC/edge-box-too-small.ini"
+scene "finding S2: a bad line holding %invalid_line%" "$SC/finding-boost-invalid-line-token-min.ini"
+scene "finding S1: list x = 1e30, -1e30 (accepted, wrapped)" "$SC/finding-list-x-far-outside.ini"
 scene "missing scene file" "$T/no-such.ini"
 row "--set scene.name=a#b" "$G" run -q --set 'scene.name=a#b' -o out.h5
 row "--set without '='" "$G" run -q --set scene.n -o out.h5
@@ -78,6 +80,8 @@ energy "mean_E/value one row longer than time" "$RF/run-mean_E-longer.h5"
 energy "mean_E/time of strings" "$RF/run-time-as-text.h5"
 energy "E_tracked particles as text" "$RF/run-tracked-text.h5"
 energy "a checkpoint instead of a run file" "$RF/real-killed.ckpt"
+energy "finding R1: damaged checksummed block, SWMR-read retries" "$RF/finding-swmr-retries-forever.h5"
+energy "HDF5 bug H1: crafted object header" "$ROOT/tests/fuzz/findings/hdf5/heap-overflow-H5O__msg_iterate_real-H5Aexists.h5"
 resume() {  # resume DESCRIPTION CHECKPOINT
   cp "$2" killed.h5.ckpt
   row "$1" "$G" run -q --resume killed.h5
@@ -95,3 +99,7 @@ cp "$RF/real-killed.h5.partial" killed.h5.partial
 resume "--resume: step = 2^62" "$RF/ckpt-step-huge.ckpt"
 cp "$RF/real-killed.h5.partial" killed.h5.partial
 resume "--resume: frames = -1" "$RF/ckpt-frames-negative.ckpt"
+cp "$RF/real-killed.h5.partial" killed.h5.partial
+resume "--resume: finding R2, a NaN position" "$RF/finding-ckpt-nan-position.ckpt"
+cp "$RF/real-killed.h5.partial" killed.h5.partial
+resume "--resume: HDF5 bug H2, damaged local heap" "$ROOT/tests/fuzz/findings/hdf5/segv-H5F__accum_read-H5HL_protect.ckpt"

@@ -1,0 +1,22 @@
+#include "cli/safe_read.hpp"
+
+#include "libsim/io/probe.hpp"
+
+namespace granflow::cli {
+
+sim::RunData read_run_file_safely(const std::string& path) {
+  sim::probe_read(path, [&] { (void)sim::read_run_file(path); });
+  return sim::read_run_file(path);
+}
+
+sim::CheckpointInfo read_checkpoint_info_safely(const std::string& path) {
+  sim::probe_read(path, [&] { (void)sim::read_checkpoint_info(path); });
+  return sim::read_checkpoint_info(path);
+}
+
+void restore_checkpoint_safely(const std::string& path, sim::Run& run) {
+  sim::probe_read(path, [&] { sim::restore_checkpoint(path, run); });  // the child's copy of run
+  sim::restore_checkpoint(path, run);
+}
+
+}  // namespace granflow::cli

@@ -1,0 +1,17 @@
+#pragma once
+// The programs' readers of files they were handed: each first reads the file
+// in a forked child (sim::probe_read), so that a file that crashes HDF5 itself
+// is refused with a message instead of ending granflow (`granflow analyze`
+// does the same around its own reader).
+#include <string>
+
+#include "libsim/io/checkpoint.hpp"
+#include "libsim/io/run_file.hpp"
+
+namespace granflow::cli {
+
+sim::RunData read_run_file_safely(const std::string& path);
+sim::CheckpointInfo read_checkpoint_info_safely(const std::string& path);
+void restore_checkpoint_safely(const std::string& path, sim::Run& run);
+
+}  // namespace granflow::cli
