@@ -151,6 +151,7 @@ void Run::check_health() {
   } else {
     double sum = 0.0;
     for (std::size_t i = 0; i < state_.size(); ++i) sum += state_.x[i] + state_.y[i] + state_.vx[i] + state_.vy[i];
+    for (std::size_t i = 0; i < state_.omega.size(); ++i) sum += state_.omega[i] + state_.phi[i];  // empty without spin
     if (std::isfinite(sum)) return;
     std::ostringstream msg;
     msg << "the state holds NaN or inf at t = " << time();

@@ -574,3 +574,20 @@ INSTANTIATE_TEST_SUITE_P(
         CoincidentCase{"5,8,5.3", "5,5,5.1", "initial.x/y: disks 1 and 3 overlap (centres closer than d); move them apart"},
         CoincidentCase{"0.2,19.9", "5,5", "initial.x/y: disks 1 and 2 overlap (centres closer than d); move them apart"},
         CoincidentCase{"5,6", "5,5", ""}));  // touching exactly is allowed
+
+// A fault that shows only in the spin (omega, phi) must stop the run too: a
+// disk in free flight never feeds its spin back into x, y, u, v.
+TEST(HardCases, ANonFiniteSpinIsCaughtByTheHealthCheck) {
+  for (const char* field : {"omega", "phi"}) {
+    sim::Run run(test::scene({"scene.n=1", "initial.layout=list", "initial.x=5", "initial.y=5", "scene.t_end=0.2"}));
+    ASSERT_TRUE(run.state().has_spin());
+    (std::string(field) == "omega" ? run.state().omega : run.state().phi)[0] = NAN;
+    try {
+      run.run(nullptr, {});
+      FAIL() << field << ": the run completed";
+    } catch (const sim::RunFailure& e) {
+      EXPECT_EQ(std::string(e.what()), "the state holds NaN or inf at t = 0.1") << field;
+    }
+    EXPECT_EQ(run.end(), sim::RunEnd::failed) << field;
+  }
+}
