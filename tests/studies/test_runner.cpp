@@ -2,6 +2,8 @@
 // interruptions; atomic task files; resume after SIGKILL; MPI equals threads.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -170,7 +172,12 @@ TEST(Runner, MpiRanksGiveTheSameResultAsThreads) {
   const std::string dir = granflow::test::temp_dir("mpi");
   const auto threads = granflow::test::shell(kGranflow + kSmall + " -j 2 -q --json=" + dir + "/threads.json");
   ASSERT_EQ(threads.code, 0) << threads.out;
-  const auto mpi = granflow::test::shell(mpiexec + " -np 2 --oversubscribe --allow-run-as-root " + kGranflow + kSmall +
+  // Open MPI leaks in its dlopened components, which LeakSanitizer can name
+  // neither by function nor by module: leak checking is off for the ranks
+  // only (a no-op outside a sanitizer build; the threaded run keeps it).
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string no_leaks = "ASAN_OPTIONS='" + std::string(asan ? asan : "") + ":detect_leaks=0' ";
+  const auto mpi = granflow::test::shell(no_leaks + mpiexec + " -np 2 --oversubscribe --allow-run-as-root " + kGranflow + kSmall +
                                          " -o " + dir + "/mpi --json=" + dir + "/mpi.json 2> " + dir + "/mpi.err");
   ASSERT_EQ(mpi.code, 0) << mpi.out << granflow::test::read_file(dir + "/mpi.err");
   EXPECT_EQ(mpi.out, threads.out);  // the table
