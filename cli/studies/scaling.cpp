@@ -113,16 +113,12 @@ Record analyse_run(const ScalingOptions& o, const sim::Scene& sc) {
   for (std::size_t k = 0; k < sink.time.size(); ++k)
     if (sink.time[k] >= t_from - 1e-9) after.push_back(sink.clusters[k]);
   const analysis::ClusterSummary cs = analysis::summarise_clusters(after);
-  // Clustered: the flux has a line above red noise (a cluster passing x = L/2
-  // once per lap), or an onset was located and the geometric test (its own
-  // false-alarm bound per snapshot) finds a cluster in at least half the
-  // snapshots after it. The second rule keeps a cluster whose speed wanders
-  // (a broad spectral line, p just above alpha) from being called uniform.
-  const bool periodic = clustered;
-  const bool geometric = !onset.censored && cs.snapshots > 0 && 2 * cs.found >= cs.snapshots;
-  clustered = periodic || geometric;
-  r.set("periodic", periodic);
-  r.set("geometric", geometric);
+  // Clustered: a flux line above red noise, or a cluster in most snapshots
+  // after a located onset (the rule of granflow analyze, written once).
+  const analysis::ClusteredVerdict verdict = analysis::clustered_verdict(clustered, !onset.censored, cs);
+  clustered = verdict.clustered();
+  r.set("periodic", verdict.flux_line);
+  r.set("geometric", verdict.geometric);
   r.set("clustered", clustered);
   // Clustered but no onset after the reference window: the cluster was there
   // before it ended, so the uniform flow's lifetime is unknown (below

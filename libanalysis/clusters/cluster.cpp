@@ -147,4 +147,11 @@ ClusterSpeed cluster_speed(std::span<const double> t, std::span<const double> ce
   return s;
 }
 
+ClusteredVerdict clustered_verdict(bool flux_line, bool onset_located, const ClusterSummary& after_onset) {
+  ClusteredVerdict v;
+  v.flux_line = flux_line;
+  v.geometric = onset_located && after_onset.snapshots > 0 && 2 * after_onset.found >= after_onset.snapshots;
+  return v;
+}
+
 }  // namespace granflow::analysis

@@ -68,6 +68,20 @@ struct ClusterSummary {
 /// Snapshots in time order, so consecutive correlation is accounted for.
 [[nodiscard]] ClusterSummary summarise_clusters(std::span<const Cluster> clusters);
 
+/// The verdict "clustered" (granflow analyze and the scaling study), from two
+/// detectors. The flux line: the flux spectrum has a line above red noise (a
+/// cluster passing x_f once per lap). The geometry: an onset of clustering was
+/// located and find_cluster (with its own false-alarm bound per snapshot)
+/// finds a cluster in at least half the snapshots after it. The second keeps
+/// a cluster whose speed wanders (a broad line, p just above alpha) from
+/// being called uniform; without a located onset it never decides alone.
+struct ClusteredVerdict {
+  bool flux_line = false;
+  bool geometric = false;
+  [[nodiscard]] bool clustered() const { return flux_line || geometric; }
+};
+[[nodiscard]] ClusteredVerdict clustered_verdict(bool flux_line, bool onset_located, const ClusterSummary& after_onset);
+
 struct ClusterSpeed {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   double speed = nan;        ///< slope of the unwrapped centre against t (GSL least squares)

@@ -149,7 +149,8 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
       ser.periodicity = fp.report;
       ser.have_spectrum = true;
       cv.available = true;
-      cv.clustered = fp.report.periodic;
+      cv.flux_line = fp.report.periodic;
+      cv.clustered = cv.flux_line;  // the geometry may add to it below
       cv.p_red = fp.report.p_red;
       cv.p_red_chi_square = fp.report.p_red_chi_square;
       cv.p_white = fp.report.white.p_value;
@@ -188,7 +189,7 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
       on.t_detect = r.t_detect;
       on.t_end = r.t_end;
       on.threshold = r.threshold;
-      on.before_reference = r.censored && cv.available && cv.clustered;
+      on.before_reference = r.censored && cv.available && cv.flux_line;
     } catch (const std::exception& e) {
       on.missing = std::string("onset test failed: ") + e.what();
     }
@@ -248,6 +249,11 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
     cg.snapshots = clusters.size();
     const ClusterSummary cs = summarise_clusters(clusters);
     cg.found = cs.found;
+    if (cv.available) {
+      const ClusteredVerdict v = clustered_verdict(cv.flux_line, onset_seen, cs);
+      cv.geometric = v.geometric;
+      cv.clustered = v.clustered();
+    }
     if (cg.snapshots == 0) {
       cg.missing = "no snapshots at or after t = " + num(cg.t_from);
     } else if (cg.found == 0) {

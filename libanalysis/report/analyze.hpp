@@ -78,7 +78,9 @@ struct FluxSummary : Part {
 };
 
 struct ClusteringVerdict : Part {
-  bool clustered = false;  ///< the flux after the transient has a line above red noise
+  bool clustered = false;  ///< flux_line || geometric (analysis::clustered_verdict)
+  bool flux_line = false;  ///< the flux after the transient has a line above red noise
+  bool geometric = false;  ///< onset located and a cluster in >= half the snapshots after it
   double p_red = nan, p_red_chi_square = nan, p_white = nan, alpha = nan;
   double period = nan;  ///< T of the tested line (refined), whether or not significant
   double v_c = nan;     ///< L / T

@@ -151,7 +151,7 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   const ClusteringVerdict& c = r.clustering;
   w.key("clustering").begin_object();
   part(w, c);
-  w.field("clustered", c.clustered).field("p_red", c.p_red).field("p_red_chi_square", c.p_red_chi_square);
+  w.field("clustered", c.clustered).field("flux_line", c.flux_line).field("geometric", c.geometric).field("p_red", c.p_red).field("p_red_chi_square", c.p_red_chi_square);
   w.field("p_white", c.p_white).field("alpha", c.alpha).field("period", c.period).field("v_c", c.v_c);
   w.field("t_begin", c.t_begin).field("bins", c.bins);
   w.end_object();

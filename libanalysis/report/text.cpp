@@ -51,8 +51,12 @@ std::string format_run(const RunSummary& r) {
                                 : missing(f));
 
   const ClusteringVerdict& c = r.clustering;
-  line(out, "clustered", c.available ? std::string(c.clustered ? "yes" : "no") + ": red-noise p = " + g(c.p_red, 3) +
-                                           (c.clustered ? " <= " : " > ") + "alpha = " + g(c.alpha) +
+  const std::string by_geometry = c.geometric && !c.flux_line
+                                      ? "a cluster in " + std::to_string(r.cluster.found) + " of " +
+                                            std::to_string(r.cluster.snapshots) + " snapshots after the onset; "
+                                      : "";
+  line(out, "clustered", c.available ? std::string(c.clustered ? "yes" : "no") + ": " + by_geometry + "red-noise p = " +
+                                           g(c.p_red, 3) + (c.flux_line ? " <= " : " > ") + "alpha = " + g(c.alpha) +
                                            " (flux from t = " + g(c.t_begin, 6) + ", " + std::to_string(c.bins) +
                                            " bins; white-noise p = " + g(c.p_white, 3) + ")"
                                      : missing(c));
@@ -76,7 +80,7 @@ std::string format_run(const RunSummary& r) {
   line(out, "onset", onset);
 
   line(out, "period", c.available ? "T = " + g(c.period) + ", v_c = L/T = " + g(c.v_c) +
-                                        (c.clustered ? "" : " (line not significant)")
+                                        (c.flux_line ? "" : " (line not significant)")
                                   : missing(c));
 
   const ClusterGeometry& cg = r.cluster;

@@ -285,7 +285,8 @@ TEST_F(AnalyzeRun, SummaryAgreesWithRunDataFieldByField) {
   ASSERT_TRUE(s.clustering.available) << s.clustering.missing;
   EXPECT_GE(s.clustering.p_red, 0.0);
   EXPECT_LE(s.clustering.p_red, 1.0);
-  EXPECT_EQ(s.clustering.clustered, s.clustering.p_red <= 0.01);
+  EXPECT_EQ(s.clustering.flux_line, s.clustering.p_red <= 0.01);
+  EXPECT_EQ(s.clustering.clustered, s.clustering.flux_line || s.clustering.geometric);
   EXPECT_DOUBLE_EQ(s.clustering.v_c, d.L / s.clustering.period);
   ASSERT_TRUE(s.onset.available) << s.onset.missing;
   EXPECT_DOUBLE_EQ(s.onset.reference_begin, 250.0);

@@ -125,3 +125,21 @@ TEST(Clusters, SummaryAndSpeedOfATravellingCluster) {
   EXPECT_LT(sp.speed_error, 0.005);
   EXPECT_GT(sp.unwrapped.back() - sp.unwrapped.front(), 2.0 * L);  // really unwrapped
 }
+
+TEST(ClusteredVerdict, FluxLineOrAClusterInMostSnapshotsAfterALocatedOnset) {
+  ga::ClusterSummary s;
+  s.snapshots = 10;
+  s.found = 5;
+  EXPECT_TRUE(ga::clustered_verdict(true, false, s).clustered());  // the flux line alone decides
+  EXPECT_FALSE(ga::clustered_verdict(true, false, s).geometric);
+  const auto half = ga::clustered_verdict(false, true, s);
+  EXPECT_TRUE(half.geometric);
+  EXPECT_TRUE(half.clustered());
+  EXPECT_FALSE(half.flux_line);
+  EXPECT_FALSE(ga::clustered_verdict(false, false, s).clustered());  // no onset: the geometry never decides alone
+  s.found = 4;                                                        // fewer than half
+  EXPECT_FALSE(ga::clustered_verdict(false, true, s).clustered());
+  s.snapshots = 0;
+  s.found = 0;
+  EXPECT_FALSE(ga::clustered_verdict(false, true, s).clustered());
+}
