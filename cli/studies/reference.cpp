@@ -95,6 +95,7 @@ std::string to_string(Verdict v) {
     case Verdict::disagree: return "DISAGREE";
     case Verdict::not_measured: return "not measured";
     case Verdict::no_reference: return "no reference";
+    case Verdict::inconclusive: return "inconclusive";
   }
   return "?";
 }
@@ -139,6 +140,31 @@ Comparison compare_number(const Reference& ref, const std::string& id, double me
   return c;
 }
 
+Comparison compare_interval(const Reference& ref, const std::string& id, double measured, double lower, double upper,
+                            const std::string& measured_text) {
+  Comparison c = compare_number(ref, id, measured, measured_text);
+  if (c.verdict != Verdict::agree && c.verdict != Verdict::disagree) return c;
+  const ReferenceEntry& e = *ref.find(id);
+  double low, high;
+  if (e.has("low") || e.has("high")) {
+    low = e.has("low") ? e.number("low") : -INFINITY;
+    high = e.has("high") ? e.number("high") : INFINITY;
+  } else {
+    const double v = e.number("value"), tol = e.has("tolerance") ? e.number("tolerance") : 0.0;
+    low = v - tol;
+    high = v + tol;
+  }
+  if (!(lower <= measured && measured <= upper)) return c;  // no usable interval: the point decides
+  if (lower >= low && upper <= high) c.verdict = Verdict::agree;
+  else if (upper < low || lower > high) c.verdict = Verdict::disagree;
+  else {
+    c.verdict = Verdict::inconclusive;
+    c.note = "the interval straddles the paper's bound" + std::string(lower < low ? " " + number_text(low) : "") +
+             (upper > high ? " " + number_text(high) : "") + (c.note.empty() ? "" : "; " + c.note);
+  }
+  return c;
+}
+
 Comparison compare_class(const Reference& ref, const std::string& id, const std::string& measured_class,
                          const std::string& measured_text) {
   Comparison c = describe(ref, id);
@@ -153,9 +179,10 @@ Comparison compare_class(const Reference& ref, const std::string& id, const std:
 }
 
 std::string comparisons_summary(const std::vector<Comparison>& cs) {
-  int n[4] = {0, 0, 0, 0};
+  int n[5] = {0, 0, 0, 0, 0};
   for (const auto& c : cs) ++n[static_cast<int>(c.verdict)];
   std::string s = std::to_string(n[0]) + " agree, " + std::to_string(n[1]) + " disagree";
+  if (n[4]) s += ", " + std::to_string(n[4]) + " inconclusive";
   if (n[2]) s += ", " + std::to_string(n[2]) + " not measured";
   if (n[3]) s += ", " + std::to_string(n[3]) + " without a reference entry";
   return s;

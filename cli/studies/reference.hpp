@@ -37,7 +37,8 @@ class Reference {
   bool loaded_ = false;
 };
 
-enum class Verdict { agree, disagree, not_measured, no_reference };
+// inconclusive: a measured interval that straddles a bound of the paper's range.
+enum class Verdict { agree, disagree, not_measured, no_reference, inconclusive };
 std::string to_string(Verdict v);
 
 struct Comparison {
@@ -52,6 +53,11 @@ struct Comparison {
 
 // measured inside [low, high] of the entry (or value +- tolerance).
 Comparison compare_number(const Reference& ref, const std::string& id, double measured, const std::string& measured_text = {});
+// A measured value with its interval [lower, upper] against the entry's range:
+// agree when the whole interval lies inside it, disagree when the whole
+// interval lies outside, inconclusive when it straddles a bound.
+Comparison compare_interval(const Reference& ref, const std::string& id, double measured, double lower, double upper,
+                            const std::string& measured_text);
 // measured equals the entry's `class`.
 Comparison compare_class(const Reference& ref, const std::string& id, const std::string& measured_class,
                          const std::string& measured_text = {});

@@ -377,8 +377,9 @@ std::vector<Comparison> compare_scaling(const std::vector<ScalingPoint>& points,
     }
     return out;
   }
-  out.push_back(compare_number(ref, "scaling.beta", best->length.exponent,
-                               fmt("beta = %s [%s, %s] at rho = %s (%zu sizes)", num(best->length.exponent, 3).c_str(),
+  out.push_back(compare_interval(ref, "scaling.beta", best->length.exponent, best->length.exponent_lower,
+                                 best->length.exponent_upper,
+                                 fmt("beta = %s [%s, %s] at rho = %s (%zu sizes)", num(best->length.exponent, 3).c_str(),
                                    num(best->length.exponent_lower, 3).c_str(), num(best->length.exponent_upper, 3).c_str(),
                                    value_label(best->rho).c_str(), best->sizes)));
   {
@@ -390,7 +391,8 @@ std::vector<Comparison> compare_scaling(const std::vector<ScalingPoint>& points,
     }
     out.push_back(x);
   }
-  out.push_back(compare_number(ref, "scaling.L_c", best->L_c.defined ? best->L_c.L_c : NAN,
+  out.push_back(compare_interval(ref, "scaling.L_c", best->L_c.defined ? best->L_c.L_c : NAN,
+                                 best->L_c.defined ? best->L_c.lower : NAN, best->L_c.defined ? best->L_c.upper : NAN,
                                best->L_c.defined ? fmt("L_c = %s [%s, %s] at rho = %s", num(best->L_c.L_c, 4).c_str(),
                                                        num(best->L_c.lower, 4).c_str(), num(best->L_c.upper, 4).c_str(),
                                                        value_label(best->rho).c_str())

@@ -42,6 +42,19 @@ TEST(Reference, NumberAndClassVerdicts) {
   EXPECT_THROW(Reference::from_text("key = 1\n", "test"), granflow::sim::InputError);
 }
 
+TEST(Reference, AnIntervalStraddlingABoundIsInconclusive) {
+  const Reference ref = Reference::from_text("[y]\nlow = 0\nhigh = 1\n", "test");
+  EXPECT_EQ(compare_interval(ref, "y", 0.6, 0.5, 0.7, "").verdict, Verdict::agree);
+  EXPECT_EQ(compare_interval(ref, "y", 1.5, 1.2, 1.8, "").verdict, Verdict::disagree);
+  const Comparison c = compare_interval(ref, "y", 1.07, 0.931, 1.2, "beta = 1.07");
+  EXPECT_EQ(c.verdict, Verdict::inconclusive);
+  EXPECT_EQ(c.note, "the interval straddles the paper's bound 1");
+  EXPECT_EQ(compare_interval(ref, "y", -0.1, -0.3, 0.2, "").verdict, Verdict::inconclusive);
+  EXPECT_EQ(compare_interval(ref, "y", 0.6, NAN, NAN, "").verdict, Verdict::agree);  // no interval: the point decides
+  EXPECT_EQ(compare_interval(ref, "y", NAN, NAN, NAN, "").verdict, Verdict::not_measured);
+  EXPECT_EQ(comparisons_summary({c}), "0 agree, 0 disagree, 1 inconclusive");
+}
+
 TEST(Grid, ListsAndRanges) {
   EXPECT_EQ(parse_values("0.3,0.45", "--x"), (std::vector<double>{0.3, 0.45}));
   EXPECT_EQ(parse_values("0.2:0.5:0.05", "--x"), (std::vector<double>{0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5}));
