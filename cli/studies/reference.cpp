@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "cli/studies/record.hpp"
 #include "libsim/core/errors.hpp"
@@ -118,6 +119,16 @@ Comparison describe(const Reference& ref, const std::string& id) {
   return c;
 }
 
+namespace {
+// The paper's range of an entry: [low, high] (either may be open), else value +- tolerance.
+std::pair<double, double> range_of(const ReferenceEntry& e) {
+  if (e.has("low") || e.has("high"))
+    return {e.has("low") ? e.number("low") : -INFINITY, e.has("high") ? e.number("high") : INFINITY};
+  const double v = e.number("value"), tol = e.has("tolerance") ? e.number("tolerance") : 0.0;
+  return {v - tol, v + tol};
+}
+}  // namespace
+
 Comparison compare_number(const Reference& ref, const std::string& id, double measured, const std::string& measured_text) {
   Comparison c = describe(ref, id);
   c.measured = measured_text.empty() ? number_text(measured) : measured_text;
@@ -127,15 +138,7 @@ Comparison compare_number(const Reference& ref, const std::string& id, double me
     c.verdict = Verdict::not_measured;
     return c;
   }
-  double low, high;
-  if (e.has("low") || e.has("high")) {
-    low = e.has("low") ? e.number("low") : -INFINITY;
-    high = e.has("high") ? e.number("high") : INFINITY;
-  } else {
-    const double v = e.number("value"), tol = e.has("tolerance") ? e.number("tolerance") : 0.0;
-    low = v - tol;
-    high = v + tol;
-  }
+  const auto [low, high] = range_of(e);
   c.verdict = (measured >= low && measured <= high) ? Verdict::agree : Verdict::disagree;
   return c;
 }
@@ -145,15 +148,7 @@ Comparison compare_interval(const Reference& ref, const std::string& id, double 
   Comparison c = compare_number(ref, id, measured, measured_text);
   if (c.verdict != Verdict::agree && c.verdict != Verdict::disagree) return c;
   const ReferenceEntry& e = *ref.find(id);
-  double low, high;
-  if (e.has("low") || e.has("high")) {
-    low = e.has("low") ? e.number("low") : -INFINITY;
-    high = e.has("high") ? e.number("high") : INFINITY;
-  } else {
-    const double v = e.number("value"), tol = e.has("tolerance") ? e.number("tolerance") : 0.0;
-    low = v - tol;
-    high = v + tol;
-  }
+  const auto [low, high] = range_of(e);
   if (!(lower <= measured && measured <= upper)) return c;  // no usable interval: the point decides
   if (lower >= low && upper <= high) c.verdict = Verdict::agree;
   else if (upper < low || lower > high) c.verdict = Verdict::disagree;

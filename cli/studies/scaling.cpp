@@ -585,9 +585,9 @@ void scaling_plots(const ScalingResult& r, const std::string& dir) {
   std::string fl, fh;
   for (const auto& f : r.fits)
     if (f.fitted) {
-      fl += fmt(", exp(%.9g)*x**%.9g with lines title 'l ~ L^{%.3g} ({/Symbol r} = %s)'", f.length.log_prefactor,
+      fl += fmt(", exp(%.9g)*x**%.9g with lines title 'l = a L^{%.3g} ({/Symbol r} = %s)'", f.length.log_prefactor,
                 f.length.exponent, f.length.exponent, value_label(f.rho).c_str());
-      fh += fmt(", exp(%.9g)*x**%.9g with lines title 'h ~ L^{%.3g} ({/Symbol r} = %s)'", f.height.log_prefactor,
+      fh += fmt(", exp(%.9g)*x**%.9g with lines title 'h = b L^{%.3g} ({/Symbol r} = %s)'", f.height.log_prefactor,
                 f.height.exponent, f.height.exponent, value_label(f.rho).c_str());
     }
   const std::string body = "set multiplot layout 1,2\nset logscale xy\nset xlabel 'L'\nset key top left\n"
