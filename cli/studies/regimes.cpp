@@ -261,9 +261,7 @@ RegimeBoundaries regime_boundaries(const std::vector<RegimePoint>& in, const std
     if (best_from > 0) {
       b.below_B = pts[best_from - 1].sin_theta;
       b.A_B = 0.5 * (b.below_B + b.B_low);
-    } else {
-      b.A_B = b.B_low;
-    }
+    }  // else B starts at the grid's first point: A/B lies below the grid, not measured (NaN)
   }
   for (std::size_t k = 0; k < pts.size(); ++k) {
     const auto& p = pts[k];
@@ -311,8 +309,10 @@ std::vector<Comparison> compare_regimes(const RegimeBoundaries& b, const Referen
   std::string isolated;
   for (double s : b.isolated_steady) isolated += (isolated.empty() ? "" : ", ") + value_label(s);
   out.push_back(compare_number(ref, "regimes.A_B", b.A_B,
-                               num(b.A_B, 4) + " (steady starts at every grid point from " + num(b.B_low, 4) +
-                                   "; none at " + num(b.below_B, 4) + ")" +
+                               (std::isnan(b.A_B) && !std::isnan(b.B_low)
+                                    ? "below the grid: steady starts from its first point, " + num(b.B_low, 4)
+                                    : num(b.A_B, 4) + " (steady starts at every grid point from " + num(b.B_low, 4) +
+                                          "; none at " + num(b.below_B, 4) + ")") +
                                    (isolated.empty() ? "" : "; isolated steady starts also at " + isolated)));
   out.push_back(compare_number(ref, "regimes.B_upper", b.B_high,
                                num(b.B_high, 4) + " (the highest point of that run of steady points)"));
@@ -366,8 +366,10 @@ std::string regimes_table(const RegimesResult& r) {
   std::string isolated;
   for (double s : b.isolated_steady) isolated += (isolated.empty() ? "" : ", ") + value_label(s);
   out += "\nBoundaries (from the fractions above; the paper: A < ~0.11 < B < ~0.14, C > ~0.16)\n";
-  out += "  B:   steady starts at every grid point in [" + num(b.B_low) + ", " + num(b.B_high) + "]; none at " +
-         num(b.below_B) + "  -> A/B ~ " + num(b.A_B) + "\n";
+  out += "  B:   steady starts at every grid point in [" + num(b.B_low) + ", " + num(b.B_high) + "]" +
+         (std::isnan(b.below_B) ? std::string("; it starts at the grid's first point -> A/B below the grid")
+                                : "; none at " + num(b.below_B) + "  -> A/B ~ " + num(b.A_B)) +
+         "\n";
   if (!isolated.empty()) out += "       isolated steady starts outside it, at sin theta = " + isolated + "\n";
   out += "  C:   accelerating starts from " + num(b.first_accelerated) + "; no steady start from " + num(b.C_from) +
          " on (the last at " + num(b.last_steady) + ")\n";

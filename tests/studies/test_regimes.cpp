@@ -96,6 +96,18 @@ TEST(RegimesStudy, BoundariesFromFractions) {
   EXPECT_EQ(pts[3].label, "B");
   EXPECT_EQ(pts[5].label, "B|C");
   EXPECT_EQ(pts[7].label, "C");
+  // A grid that starts inside B does not bracket A/B: not measured, not its first point.
+  std::vector<RegimeRun> from_B(runs.begin() + 6, runs.end());  // from sin theta = 0.12
+  const auto pts_B = regime_points(from_B, o);
+  const auto b_B = regime_boundaries(pts_B, from_B, o);
+  EXPECT_DOUBLE_EQ(b_B.B_low, 0.12);
+  EXPECT_TRUE(std::isnan(b_B.A_B));
+  const Reference ref = Reference::load();
+  for (const auto& c : compare_regimes(b_B, ref))
+    if (c.id == "regimes.A_B") {
+      EXPECT_EQ(c.verdict, Verdict::not_measured);
+      EXPECT_EQ(c.measured, "below the grid: steady starts from its first point, 0.12");
+    }
 }
 
 TEST(RegimesStudy, ComparisonFlagsBoundariesThatDisagree) {
