@@ -18,16 +18,8 @@ BUILD="${FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 JOBS="${FUZZ_JOBS:-2}"
 
 # clang and its sanitizer/libFuzzer runtimes (Debian 12: clang 14), if missing.
-missing=()
-for p in clang libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "[fuzz] installing: ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+source "$ROOT/scripts/install_missing.sh"
+install_missing fuzz clang libclang-rt-14-dev
 # The project's own build dependencies (scripts/setup.sh's list) are assumed.
 
 # The whole library gets coverage instrumentation (fuzzer-no-link) and

@@ -14,17 +14,8 @@ PACKAGES=(g++ cmake make pkg-config git
   libopenmpi-dev openmpi-bin)
 PACKAGES+=("${GRANFLOW_EXTRA_PACKAGES[@]:-}")
 
-missing=()
-for p in "${PACKAGES[@]}"; do
-  [ -n "$p" ] || continue
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "[setup] installing: ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+source "$ROOT/scripts/install_missing.sh"
+install_missing setup "${PACKAGES[@]}"
 
 JOBS="$(nproc 2>/dev/null || echo 2)"
 cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release ${GRANFLOW_CMAKE_ARGS:-} >/dev/null

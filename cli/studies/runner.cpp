@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "cli/progress.hpp"
 #include "cli/studies/mpi.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/random.hpp"
@@ -116,25 +117,18 @@ class Progress {
     shown_ = true;
     std::string eta = "-";
     const std::size_t todo = total_ - reused_;
-    if (done_now > 0 && todo > done_now) eta = clock(elapsed * static_cast<double>(todo - done_now) / static_cast<double>(done_now));
+    if (done_now > 0 && todo > done_now) eta = cli::clock_text(elapsed * static_cast<double>(todo - done_now) / static_cast<double>(done_now));
     else if (todo == done_now) eta = "0m00s";
     char line[512];
     std::snprintf(line, sizeof line, "%s: %zu/%zu tasks done%s, %zu running, %zu left; elapsed %s, ETA %s", label_.c_str(),
                   done, total_, reused_ ? (" (" + std::to_string(reused_) + " from an earlier run)").c_str() : "", running,
-                  left, clock(elapsed).c_str(), eta.c_str());
+                  left, cli::clock_text(elapsed).c_str(), eta.c_str());
     if (tty_) std::fprintf(stderr, "\r%s\033[K%s", line, final_line ? "\n" : "");
     else std::fprintf(stderr, "%s\n", line);
     std::fflush(stderr);
   }
 
  private:
-  static std::string clock(double s) {
-    char buf[32];
-    const long t = static_cast<long>(s + 0.5);
-    if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-    else std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-    return buf;
-  }
   std::string label_;
   bool quiet_, tty_;
   std::size_t total_, reused_;
