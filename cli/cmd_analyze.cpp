@@ -67,14 +67,13 @@ int cmd_analyze(const std::vector<std::string>& args) {
 
   std::vector<rep::RunInput> inputs;
   for (const auto& r : runs) {
-    // First in a child (sim::probe_read), with the first and last snapshot
-    // frames, which are otherwise loaded on demand.
+    // First in a child (sim::probe_read), with every snapshot frame, which
+    // the analysis otherwise loads on demand in-process: a damaged chunk
+    // index is found only when its frame is read.
     sim::probe_read(r, [&] {
       const rep::RunInput in = rep::read_run(r);
-      if (const std::size_t frames = in.snapshot_time.size(); frames > 0 && in.snapshot_positions) {
-        (void)in.snapshot_positions(0);
-        (void)in.snapshot_positions(frames - 1);
-      }
+      if (in.snapshot_positions)
+        for (std::size_t k = 0; k < in.snapshot_time.size(); ++k) (void)in.snapshot_positions(k);
     });
     inputs.push_back(rep::read_run(r));
   }

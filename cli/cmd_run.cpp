@@ -76,7 +76,10 @@ int cmd_run(const std::vector<std::string>& args) {
   if (dt_check.verdict != sim::DtVerdict::ok && !resume)
     std::fprintf(stderr, "granflow run: warning: %s\n", dt_check.warning().c_str());
   sim::Run run(scene);
-  if (from) restore_checkpoint_safely(ckpt, run);
+  if (from) {
+    restore_checkpoint_safely(ckpt, run);
+    check_resume_frames_safely(partial, scene, from->frames);
+  }
   std::unique_ptr<sim::RunFileWriter> writer_owner =
       from ? std::make_unique<sim::RunFileWriter>(out, run, *from)
            : std::make_unique<sim::RunFileWriter>(out, run, vm.count("force") > 0 || resume);

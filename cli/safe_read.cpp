@@ -14,6 +14,10 @@ sim::CheckpointInfo read_checkpoint_info_safely(const std::string& path) {
   return sim::read_checkpoint_info(path);
 }
 
+void check_resume_frames_safely(const std::string& partial, const sim::Scene& scene, std::int64_t frames) {
+  sim::probe_read(partial, [&] { sim::read_snapshot_frames(partial, scene, frames, [](const sim::SnapshotBlock&) {}); });
+}
+
 void restore_checkpoint_safely(const std::string& path, sim::Run& run) {
   sim::probe_read(path, [&] { sim::restore_checkpoint(path, run); });  // the child's copy of run
   sim::restore_checkpoint(path, run);

@@ -1,8 +1,8 @@
 #pragma once
 // The programs' readers of files they were handed: each first reads the file
 // in a forked child (sim::probe_read), so that a file that crashes HDF5 itself
-// is refused with a message instead of ending granflow (`granflow analyze`
-// does the same around its own reader).
+// or makes it hang or grow is refused with a message instead of ending
+// granflow (`granflow analyze` does the same around its own reader).
 #include <string>
 
 #include "libsim/io/checkpoint.hpp"
@@ -12,6 +12,8 @@ namespace granflow::cli {
 
 sim::RunData read_run_file_safely(const std::string& path);
 sim::CheckpointInfo read_checkpoint_info_safely(const std::string& path);
+// The killed run's snapshot frames that --resume copies (sim::read_snapshot_frames).
+void check_resume_frames_safely(const std::string& partial, const sim::Scene& scene, std::int64_t frames);
 void restore_checkpoint_safely(const std::string& path, sim::Run& run);
 
 }  // namespace granflow::cli

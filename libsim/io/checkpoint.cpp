@@ -12,6 +12,7 @@
 #include "libsim/core/errors.hpp"
 #include "libsim/core/version.hpp"
 #include "libsim/io/h5.hpp"
+#include "libsim/io/run_file.hpp"
 
 namespace granflow::sim {
 
@@ -115,6 +116,21 @@ void check_restored(Run& run) {
   expect("crossings/direction", crossings);
 }
 
+// The most values an array of a checkpoint of this scene can hold, checked
+// before the array is resized to what the file declares; check_restored then
+// requires the exact sizes.
+std::uint64_t most_values(const std::string& name, const Scene& sc) {
+  const RecordBounds b = record_bounds(sc);
+  if (name.starts_with("state/") || name.starts_with("integrator/") || name == "pairs/x_ref" || name == "pairs/y_ref")
+    return b.n;
+  if (name.starts_with("base/")) return 2 * b.n;
+  if (name == "pairs/row_start") return b.n + 1;
+  if (name.starts_with("pairs/")) return b.n * (b.n - 1) / 2;  // one entry per pair at most
+  if (name == "energy/E_tracked") return b.samples * b.tracked;
+  if (name.starts_with("energy/")) return b.samples;
+  return ~std::uint64_t{0};  // crossings: bounded by the file's size alone (dims_of)
+}
+
 }  // namespace
 
 void write_checkpoint(const std::string& path, Run& run, std::int64_t frames) {
@@ -170,6 +186,19 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
                        ")");
     CheckpointInfo info{h5::read_attr_string(f, "scene_text"), h5::read_attr_int(f, "step"), h5::read_attr_int(f, "frames")};
     if (info.step < 0 || info.frames < 0) throw InputError("negative step or frame count (damaged checkpoint)");
+    Scene sc;
+    try {
+      sc = parse_scene_text(info.scene_text, "its scene_text");
+    } catch (const InputError& e) {
+      throw InputError(std::string("scene_text is not a valid scene (") + e.what() + ")");
+    }
+    const RecordBounds b = record_bounds(sc);
+    if (static_cast<std::uint64_t>(info.step) > b.steps)
+      throw InputError("step " + std::to_string(info.step) + " is outside the run's " + std::to_string(b.steps) +
+                       " steps (damaged checkpoint)");
+    if (static_cast<std::uint64_t>(info.frames) > b.frames)
+      throw InputError("frames = " + std::to_string(info.frames) + " is more than the run writes (" +
+                       std::to_string(b.frames) + ") (damaged checkpoint)");
     return info;
   } catch (const InputError& e) {
     throw InputError("'" + path + "': " + e.what());  // name the file, as the run-file reader does
@@ -185,6 +214,9 @@ void restore_checkpoint(const std::string& path, Run& run) {
             using T = typename std::remove_pointer_t<decltype(v)>::value_type;
             const auto dims = h5::dims_of(f, a.name);
             if (dims.size() != 1) throw InputError(a.name + " is not a list (damaged checkpoint)");
+            if (const std::uint64_t most = most_values(a.name, run.scene()); dims[0] > most)
+              throw InputError(a.name + " holds " + std::to_string(dims[0]) + " values where at most " +
+                               std::to_string(most) + " belong (damaged checkpoint)");
             v->resize(dims[0]);
             h5::Handle d(H5Dopen2(f, a.name.c_str(), H5P_DEFAULT), H5Dclose);
             if (!v->empty() && H5Dread(d, h5_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v->data()) < 0)

@@ -1,5 +1,8 @@
 #include "libsim/io/h5.hpp"
 
+#include <algorithm>
+#include <array>
+#include <fstream>
 #include <stdexcept>
 
 #include "libsim/core/errors.hpp"
@@ -30,6 +33,15 @@ Handle open_attr(hid_t obj, const std::string& name) {
   if (a < 0) throw InputError("missing attribute '" + name + "'");
   return Handle(a, H5Aclose);
 }
+// H5Aread writes every element of the attribute: one that is not a single
+// value would be written past the scalar it is read into.
+Handle open_scalar_attr(hid_t obj, const std::string& name) {
+  Handle a = open_attr(obj, name);
+  Handle space(H5Aget_space(a), H5Sclose);
+  if (!space.valid() || H5Sget_simple_extent_npoints(space) != 1)
+    throw InputError("attribute '" + name + "' is not a single value");
+  return a;
+}
 void write_attr_raw(hid_t obj, const std::string& name, hid_t type, hid_t space, const void* data) {
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
   Handle a(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), "attribute " + name), H5Aclose);
@@ -42,7 +54,24 @@ hsize_t size_of_file(hid_t obj) {
   if (!file.valid() || H5Fget_filesize(file, &size) < 0) throw InputError("cannot tell the size of the file");
   return size;
 }
+// The version of the file's superblock, or -1 where no signature is found. The
+// signature sits at 0 or at a power of two from 512 on (after a user block).
+int superblock_version(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return -1;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  static constexpr std::array<unsigned char, 8> kSignature{0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  for (std::streamoff at = 0; at + 9 <= size; at = at == 0 ? 512 : 2 * at) {
+    std::array<unsigned char, 9> head{};
+    in.seekg(at);
+    if (!in.read(reinterpret_cast<char*>(head.data()), head.size())) return -1;
+    if (std::equal(kSignature.begin(), kSignature.end(), head.begin())) return head[8];
+  }
+  return -1;
+}
 Handle open_dataset(hid_t loc, const std::string& name) {
+  if (!exists(loc, name)) throw InputError("missing dataset '" + name + "'");
   const hid_t d = H5Dopen2(loc, name.c_str(), H5P_DEFAULT);
   if (d < 0) throw InputError("missing dataset '" + name + "'");
   return Handle(d, H5Dclose);
@@ -64,7 +93,11 @@ Handle open_file(const std::string& path) {
   silence_errors();
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError("'" + path + "' is not an HDF5 file, or it is truncated or unreadable");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) {  // being written, or killed
+  // Only a file of superblock version 3 or later can be written in SWMR mode
+  // (granflow's run files are): for an older one the SWMR-read open has no
+  // purpose, and HDF5 1.10.8 can loop in it for ever on a crafted file
+  // (docs/reliability.md, R3), so such a file is refused at once.
+  if (f < 0 && superblock_version(path) >= 3) {  // being written, or killed
     // In SWMR-read mode HDF5 re-reads metadata whose checksum fails (a writer may
     // be mid-flush), sleeping 1, 2, 4, ... ns in between: with its default of 100
     // attempts a damaged file never gets an answer. 27 attempts wait <= 0.14 s.
@@ -99,12 +132,26 @@ Handle open_group(hid_t loc, const std::string& name) {
 }
 
 bool exists(hid_t loc, const std::string& path) {
-  // Check each component: H5Lexists fails on a missing intermediate link.
+  // Each component in turn: H5Lexists fails on a missing intermediate link,
+  // and follows whatever link it passes through. granflow writes hard links
+  // only; a soft, external or user-defined one in a file it reads would lead
+  // to another object or another file (an external link can name any path on
+  // the machine, a FIFO among them), so it is refused before it is followed.
   std::size_t pos = 0;
   while (true) {
     pos = path.find('/', pos + 1);
     const std::string part = path.substr(0, pos);
-    if (!part.empty() && part != "/" && H5Lexists(loc, part.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (!part.empty() && part != "/") {
+      if (H5Lexists(loc, part.c_str(), H5P_DEFAULT) <= 0) return false;
+      H5L_info_t info;
+      if (H5Lget_info(loc, part.c_str(), &info, H5P_DEFAULT) < 0) return false;
+      if (info.type != H5L_TYPE_HARD)
+        throw InputError("'" + part + "' is " +
+                         (info.type == H5L_TYPE_SOFT       ? "a soft"
+                          : info.type == H5L_TYPE_EXTERNAL ? "an external"
+                                                           : "a user-defined") +
+                         " link; granflow's files hold none");
+    }
     if (pos == std::string::npos) return true;
   }
 }
@@ -134,13 +181,13 @@ void write_attr(hid_t obj, const std::string& name, const std::vector<std::strin
 bool has_attr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
 double read_attr_double(hid_t obj, const std::string& name) {
-  Handle a = open_attr(obj, name);
+  Handle a = open_scalar_attr(obj, name);
   double v = 0.0;
   if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0) throw InputError("attribute '" + name + "' is not a number");
   return v;
 }
 std::int64_t read_attr_int(hid_t obj, const std::string& name) {
-  Handle a = open_attr(obj, name);
+  Handle a = open_scalar_attr(obj, name);
   Handle t(H5Aget_type(a), H5Tclose);
   if (H5Tget_class(t) != H5T_INTEGER) throw InputError("attribute '" + name + "' is not an integer");
   std::int64_t v = 0;
@@ -148,7 +195,7 @@ std::int64_t read_attr_int(hid_t obj, const std::string& name) {
   return v;
 }
 std::string read_attr_string(hid_t obj, const std::string& name) {
-  Handle a = open_attr(obj, name);
+  Handle a = open_scalar_attr(obj, name);
   Handle t(H5Aget_type(a), H5Tclose);
   if (H5Tget_class(t) != H5T_STRING || H5Tis_variable_str(t) > 0)
     throw InputError("attribute '" + name + "' is not a fixed-length string");
@@ -250,6 +297,11 @@ std::vector<hsize_t> dims_of(hid_t loc, const std::string& name) {
   const std::size_t value_size = type.valid() ? H5Tget_size(type) : 0;
   if (value_size == 0 || !dcpl.valid()) throw InputError("dataset '" + name + "' is unreadable");
   const hsize_t file_size = size_of_file(d);
+  // Raw data kept outside the file (external storage, a virtual dataset's
+  // sources) is not the file's to vouch for: granflow writes neither.
+  const H5D_layout_t layout = H5Pget_layout(dcpl);
+  if ((layout != H5D_CONTIGUOUS && layout != H5D_CHUNKED && layout != H5D_COMPACT) || H5Pget_external_count(dcpl) != 0)
+    throw InputError("dataset '" + name + "' keeps its values outside the file; granflow's files do not");
   const bool filtered = H5Pget_nfilters(dcpl) != 0;
   hsize_t bytes = value_size;
   for (hsize_t k : dims) {
@@ -261,9 +313,35 @@ std::vector<hsize_t> dims_of(hid_t loc, const std::string& name) {
   return dims;
 }
 
+namespace {
+std::string shape_text(const std::vector<hsize_t>& dims) {
+  std::string s = "[";
+  for (std::size_t k = 0; k < dims.size(); ++k) s += (k ? ", " : "") + std::to_string(dims[k]);
+  return s + "]";
+}
+}  // namespace
+
+std::vector<hsize_t> dims_of(hid_t loc, const std::string& name, const Shape& expect) {
+  auto dims = dims_of(loc, name);
+  auto full_name = [&] {  // "final_state/x" rather than "x"
+    char buf[256];
+    const ssize_t len = H5Iget_name(loc, buf, sizeof buf);
+    const std::string group = len > 0 && static_cast<std::size_t>(len) < sizeof buf ? std::string(buf, static_cast<std::size_t>(len)) : "";
+    return group.empty() || group == "/" ? name : group.substr(1) + "/" + name;
+  };
+  const bool rows_ok = !dims.empty() && dims[0] <= expect.max_rows;
+  const bool row_ok = dims.size() == expect.row.size() + 1 && std::equal(expect.row.begin(), expect.row.end(), dims.begin() + 1);
+  if (!rows_ok || !row_ok) {
+    std::vector<hsize_t> want{expect.max_rows};
+    want.insert(want.end(), expect.row.begin(), expect.row.end());
+    throw InputError("dataset '" + full_name() + "' has shape " + shape_text(dims) + " where at most " +
+                     shape_text(want) + " belongs");
+  }
+  return dims;
+}
+
 template <class T>
-static std::vector<T> read_all(hid_t loc, const std::string& name, hid_t type) {
-  const auto dims = dims_of(loc, name);
+static std::vector<T> read_all(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& dims) {
   hsize_t total = 1;
   for (hsize_t d : dims) total *= d;
   std::vector<T> v(total);
@@ -272,9 +350,17 @@ static std::vector<T> read_all(hid_t loc, const std::string& name, hid_t type) {
     throw InputError("cannot read dataset '" + name + "' (truncated file?)");
   return v;
 }
-std::vector<double> read_doubles(hid_t loc, const std::string& name) { return read_all<double>(loc, name, H5T_NATIVE_DOUBLE); }
+std::vector<double> read_doubles(hid_t loc, const std::string& name) {
+  return read_all<double>(loc, name, H5T_NATIVE_DOUBLE, dims_of(loc, name));
+}
 std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name) {
-  return read_all<std::int64_t>(loc, name, H5T_NATIVE_INT64);
+  return read_all<std::int64_t>(loc, name, H5T_NATIVE_INT64, dims_of(loc, name));
+}
+std::vector<double> read_doubles(hid_t loc, const std::string& name, const Shape& expect) {
+  return read_all<double>(loc, name, H5T_NATIVE_DOUBLE, dims_of(loc, name, expect));
+}
+std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name, const Shape& expect) {
+  return read_all<std::int64_t>(loc, name, H5T_NATIVE_INT64, dims_of(loc, name, expect));
 }
 
 std::vector<double> read_double_rows(hid_t loc, const std::string& name, hsize_t first, hsize_t count) {

@@ -88,6 +88,20 @@ class Appendable {
 };
 
 std::vector<hsize_t> dims_of(hid_t loc, const std::string& name);
+
+// What a reader expects of a dataset before it allocates for it: exactly the
+// trailing dimensions `row` (empty: a list) and at most `max_rows` rows, as
+// the scene the file carries allows. dims_of alone checks only against the
+// file's size; a file of 20 KB can still claim a million disks' worth of a
+// dataset it compresses.
+struct Shape {
+  std::vector<hsize_t> row;
+  hsize_t max_rows;
+};
+// Throws InputError "dataset 'NAME' has shape [..] where at most [..] belongs".
+std::vector<hsize_t> dims_of(hid_t loc, const std::string& name, const Shape& expect);
+std::vector<double> read_doubles(hid_t loc, const std::string& name, const Shape& expect);
+std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name, const Shape& expect);
 std::vector<double> read_doubles(hid_t loc, const std::string& name);
 std::vector<std::int64_t> read_ints(hid_t loc, const std::string& name);
 // Rows [first, first + count) of a dataset of doubles.

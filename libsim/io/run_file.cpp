@@ -1,6 +1,8 @@
 #include "libsim/io/run_file.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -75,30 +77,15 @@ RunFileWriter::RunFileWriter(std::string path, Run& run, const CheckpointInfo& f
   create_layout(fresh);
   // Snapshot frames up to the checkpoint, from the killed run's file, a block at a time.
   if (from.frames > 0) {
-    h5::Handle old = h5::open_file(partial_);
-    const hsize_t k = static_cast<hsize_t>(from.frames);
-    {
-      h5::Handle pos = h5::open_group(old, "particles/all/position");
-      if (h5::read_ints(pos, "step").size() < k)
-        throw InputError("'" + partial_ + "' holds fewer snapshots than its checkpoint counts; cannot resume");
-    }
     h5::Handle out = h5::open_file_rw(fresh);
-    std::vector<std::string> groups{"position", "velocity"};
-    if (run.state().has_spin()) groups.emplace_back("angular_velocity");
-    for (const auto& name : groups) {
-      h5::Handle src = h5::open_group(old, "particles/all/" + name);
-      h5::Handle dst = h5::open_group(out, "particles/all/" + name);
-      const auto steps = h5::read_ints(src, "step");
-      const auto times = h5::read_doubles(src, "time");
-      h5::Appendable(dst, "step", H5T_NATIVE_INT64).append(steps.data(), k);
-      h5::Appendable(dst, "time", H5T_NATIVE_DOUBLE).append(times.data(), k);
-      h5::Appendable value(dst, "value", H5T_NATIVE_DOUBLE);
-      for (hsize_t first = 0; first < k; first += 256) {
-        const hsize_t count = std::min<hsize_t>(256, k - first);
-        const auto v = h5::read_double_rows(src, "value", first, count);
-        value.append(v.data(), count);
+    read_snapshot_frames(partial_, run.scene(), from.frames, [&](const SnapshotBlock& b) {
+      h5::Handle dst = h5::open_group(out, "particles/all/" + b.group);
+      if (b.first == 0) {
+        h5::Appendable(dst, "step", H5T_NATIVE_INT64).append(b.steps.data(), b.steps.size());
+        h5::Appendable(dst, "time", H5T_NATIVE_DOUBLE).append(b.times.data(), b.times.size());
       }
-    }
+      h5::Appendable(dst, "value", H5T_NATIVE_DOUBLE).append(b.values.data(), b.count);
+    });
   }
   frames_ = from.frames;
   flush(fresh);  // the restored series, all of them
@@ -281,6 +268,45 @@ void RunFileWriter::finish(double wall_seconds) {
   finished_ = true;
 }
 
+namespace {
+
+std::string number_text(double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// A typed attribute and the scene_text must say the same: either may have
+// been edited, and the sizes below trust the scene.
+void agree(const RunData& d, const std::string& key, double want) {
+  const auto it = d.scene.find(key);
+  if (it == d.scene.end()) throw InputError("missing attribute '" + key + "'");
+  double got = 0.0;
+  const auto r = std::from_chars(it->second.data(), it->second.data() + it->second.size(), got);
+  const bool same = r.ec == std::errc() && r.ptr == it->second.data() + it->second.size() &&
+                    std::abs(got - want) <= 1e-12 * std::max(1.0, std::abs(want));
+  if (!same)
+    throw InputError("attribute '" + key + "' = " + it->second + " contradicts its scene_text (" + number_text(want) +
+                     "): a damaged or edited run file");
+}
+
+template <class T>
+void require_sorted_in(const std::vector<T>& v, T lo, T hi, const std::string& what) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!(v[i] >= lo && v[i] <= hi) || (i > 0 && v[i] < v[i - 1]))
+      throw InputError(what + " " + std::to_string(i) + " is out of order or outside the run (damaged run file)");
+}
+
+}  // namespace
+
+RecordBounds record_bounds(const Scene& sc) {
+  const auto steps = static_cast<std::uint64_t>(sc.total_steps());
+  const auto e_every = static_cast<std::uint64_t>(sc.every_steps(sc.energy_every));
+  const auto s_every = sc.snapshot_every > 0 ? static_cast<std::uint64_t>(sc.every_steps(sc.snapshot_every)) : 0;
+  // One sample at step 0, one every `every` steps, one more at the end.
+  return {static_cast<std::uint64_t>(sc.n), steps, steps / e_every + 2, s_every ? steps / s_every + 1 : 0, sc.track.size()};
+}
+
 RunData read_run_file(const std::string& path) {
   RunData d;
   d.path = path;
@@ -299,57 +325,98 @@ RunData read_run_file(const std::string& path) {
       h5::Handle t(H5Aget_type(a), H5Tclose);
       const H5T_class_t cls = H5Tget_class(t);
       if (cls == H5T_INTEGER) d.scene[fk] = std::to_string(h5::read_attr_int(f, fk));
-      else if (cls == H5T_FLOAT) {
-        char buf[32];
-        auto r = std::to_chars(buf, buf + sizeof buf, h5::read_attr_double(f, fk));
-        d.scene[fk] = std::string(buf, r.ptr);
-      } else d.scene[fk] = h5::read_attr_string(f, fk);
+      else if (cls == H5T_FLOAT) d.scene[fk] = number_text(h5::read_attr_double(f, fk));
+      else d.scene[fk] = h5::read_attr_string(f, fk);
     }
     d.scene_text = h5::read_attr_string(f, "scene_text");
+    Scene sc;
+    try {
+      sc = parse_scene_text(d.scene_text, "its scene_text");
+    } catch (const InputError& e) {
+      throw InputError(std::string("scene_text is not a valid scene (") + e.what() + ")");
+    }
     d.completed = h5::read_attr_int(f, "completed") != 0;
     d.end = h5::read_attr_string(f, "end");
     if (h5::has_attr(f, "failure")) d.failure = h5::read_attr_string(f, "failure");
     d.L = h5::read_attr_double(f, "L");
     d.dt = h5::read_attr_double(f, "scene.dt");
     d.n = h5::read_attr_int(f, "scene.n");
+    agree(d, "scene.n", static_cast<double>(sc.n));
+    agree(d, "scene.n_s", sc.n_s);
+    agree(d, "model.epsilon", sc.epsilon);
+    agree(d, "scene.dt", sc.dt);
+    agree(d, "scene.t_end", sc.t_end);
+    agree(d, "output.energy_every", sc.energy_every);
+    agree(d, "output.snapshot_every", sc.snapshot_every);
+    if (!(std::abs(d.L - sc.L()) <= 1e-12 * sc.L()))
+      throw InputError("attribute 'L' = " + number_text(d.L) + " is not n_s (d + epsilon) = " + number_text(sc.L()) +
+                       " of its scene_text: a damaged or edited run file");
+    const RecordBounds b = record_bounds(sc);
+    if (h5::has_attr(f, "steps_done")) {
+      const std::int64_t done = h5::read_attr_int(f, "steps_done");
+      if (done < 0 || static_cast<std::uint64_t>(done) > b.steps)
+        throw InputError("steps_done = " + std::to_string(done) + " is outside the run's " + std::to_string(b.steps) +
+                         " steps (damaged run file)");
+    }
 
     h5::Handle e = h5::open_group(f, "observables/mean_E");
-    d.energy_step = h5::read_ints(e, "step");
-    d.energy_time = h5::read_doubles(e, "time");
-    d.mean_E = h5::read_doubles(e, "value");
+    d.energy_step = h5::read_ints(e, "step", {{}, b.samples});
+    d.energy_time = h5::read_doubles(e, "time", {{}, b.samples});
+    d.mean_E = h5::read_doubles(e, "value", {{}, b.samples});
     h5::Handle t = h5::open_group(f, "observables/E_tracked");
-    d.E_tracked = h5::read_doubles(t, "value");
+    d.E_tracked = h5::read_doubles(t, "value", {{static_cast<hsize_t>(b.tracked)}, b.samples});
     {
       h5::Handle a(H5Aopen(t, "particles", H5P_DEFAULT), H5Aclose);
       if (a.valid()) {
         h5::Handle sp(H5Aget_space(a), H5Sclose);
         h5::Handle ty(H5Aget_type(a), H5Tclose);
         const hssize_t k = H5Sget_simple_extent_npoints(sp);
-        const auto value_dims = h5::dims_of(t, "value");  // [samples, tracked]
-        if (k < 0 || H5Tget_class(ty) != H5T_INTEGER || value_dims.size() != 2 || static_cast<hsize_t>(k) != value_dims[1])
+        if (k < 0 || H5Tget_class(ty) != H5T_INTEGER || static_cast<std::size_t>(k) != b.tracked)
           throw InputError("attribute 'particles' of observables/E_tracked does not list the tracked particles");
         d.tracked.resize(static_cast<std::size_t>(k));
         if (!d.tracked.empty() && H5Aread(a, H5T_NATIVE_INT64, d.tracked.data()) < 0)
           throw InputError("cannot read attribute 'particles' of observables/E_tracked");
+        if (d.tracked != sc.track)
+          throw InputError("attribute 'particles' of observables/E_tracked contradicts its scene_text's output.track");
+      } else if (b.tracked != 0) {
+        throw InputError("attribute 'particles' of observables/E_tracked is missing");
       }
     }
     h5::Handle c = h5::open_group(f, "crossings");
     d.flux_x = h5::read_attr_double(c, "x_f");
-    d.crossing_step = h5::read_ints(c, "step");
-    d.crossing_time = h5::read_doubles(c, "time");
-    d.crossing_particle = h5::read_ints(c, "particle");
-    d.crossing_direction = h5::read_ints(c, "direction");
+    if (!(std::abs(d.flux_x - sc.flux_plane()) <= 1e-12 * sc.L()))
+      throw InputError("attribute 'x_f' of crossings contradicts its scene_text's output.flux_x (damaged run file)");
+    // Crossings have no bound from the scene but the file's size (dims_of).
+    const h5::Shape any{{}, ~hsize_t{0}};
+    d.crossing_step = h5::read_ints(c, "step", any);
+    d.crossing_time = h5::read_doubles(c, "time", any);
+    d.crossing_particle = h5::read_ints(c, "particle", any);
+    d.crossing_direction = h5::read_ints(c, "direction", any);
     h5::Handle p = h5::open_group(f, "particles/all/position");
-    d.snapshot_step = h5::read_ints(p, "step");
-    d.snapshot_time = h5::read_doubles(p, "time");
+    d.snapshot_step = h5::read_ints(p, "step", {{}, b.frames});
+    d.snapshot_time = h5::read_doubles(p, "time", {{}, b.frames});
+    const auto frames = h5::dims_of(p, "value", {{static_cast<hsize_t>(b.n), 2}, b.frames});
+    if (frames[0] < d.snapshot_step.size())
+      throw InputError("particles/all/position holds fewer frames than its steps list (damaged run file)");
     if (h5::exists(f, "final_state")) {
       h5::Handle s = h5::open_group(f, "final_state");
-      d.final_x = h5::read_doubles(s, "x");
-      d.final_y = h5::read_doubles(s, "y");
-      d.final_vx = h5::read_doubles(s, "vx");
-      d.final_vy = h5::read_doubles(s, "vy");
-      if (h5::exists(s, "omega")) d.final_omega = h5::read_doubles(s, "omega");
+      const h5::Shape per_disk{{}, b.n};
+      d.final_x = h5::read_doubles(s, "x", per_disk);
+      d.final_y = h5::read_doubles(s, "y", per_disk);
+      d.final_vx = h5::read_doubles(s, "vx", per_disk);
+      d.final_vy = h5::read_doubles(s, "vy", per_disk);
+      if (h5::exists(s, "omega")) d.final_omega = h5::read_doubles(s, "omega", per_disk);
+      for (const auto* v : {&d.final_x, &d.final_y, &d.final_vx, &d.final_vy})
+        if (v->size() != b.n) throw InputError("final_state does not hold one value per disk (damaged run file)");
     }
+    const auto steps = static_cast<std::int64_t>(b.steps);
+    require_sorted_in(d.energy_step, std::int64_t{0}, steps, "energy sample");
+    require_sorted_in(d.crossing_step, std::int64_t{0}, steps, "crossing");
+    require_sorted_in(d.snapshot_step, std::int64_t{0}, steps, "snapshot");
+    for (std::size_t i = 0; i < d.crossing_particle.size(); ++i)
+      if (d.crossing_particle[i] < 1 || d.crossing_particle[i] > d.n ||
+          (i < d.crossing_direction.size() && d.crossing_direction[i] != 1 && d.crossing_direction[i] != -1))
+        throw InputError("crossing " + std::to_string(i) + " names no disk or no direction (damaged run file)");
   } catch (const InputError& e) {
     throw InputError(where(e.what()));
   } catch (const std::runtime_error& e) {
@@ -361,6 +428,38 @@ RunData read_run_file(const std::string& path) {
       d.crossing_direction.size() != crossings || d.snapshot_step.size() != d.snapshot_time.size())
     throw InputError(where("inconsistent series lengths (damaged run file)"));
   return d;
+}
+
+void read_snapshot_frames(const std::string& path, const Scene& sc, std::int64_t frames,
+                          const std::function<void(const SnapshotBlock&)>& take) {
+  if (frames <= 0) return;
+  const RecordBounds b = record_bounds(sc);
+  const auto k = static_cast<hsize_t>(frames);
+  if (k > b.frames)
+    throw InputError("'" + path + "': " + std::to_string(frames) + " snapshot frames asked, more than the run writes");
+  h5::Handle old = h5::open_file(path);
+  std::vector<std::pair<std::string, std::vector<hsize_t>>> groups{{"position", {b.n, 2}}, {"velocity", {b.n, 2}}};
+  if (sc.effects.spin_active()) groups.push_back({"angular_velocity", {b.n}});
+  try {
+    for (const auto& [name, row] : groups) {
+      h5::Handle src = h5::open_group(old, "particles/all/" + name);
+      SnapshotBlock block{name, h5::read_ints(src, "step", {{}, b.frames}), h5::read_doubles(src, "time", {{}, b.frames}),
+                          0, 0, {}};
+      const auto dims = h5::dims_of(src, "value", {row, b.frames});
+      if (block.steps.size() < k || block.times.size() < k || dims[0] < k)
+        throw InputError("holds fewer snapshots than its checkpoint counts; cannot resume");
+      block.steps.resize(k);
+      block.times.resize(k);
+      for (hsize_t first = 0; first < k; first += 256) {
+        block.first = first;
+        block.count = std::min<hsize_t>(256, k - first);
+        block.values = h5::read_double_rows(src, "value", first, block.count);
+        take(block);
+      }
+    }
+  } catch (const InputError& e) {
+    throw InputError("'" + path + "': " + e.what());
+  }
 }
 
 std::vector<double> read_snapshot_positions(const std::string& path, std::size_t frame) {

@@ -4,6 +4,7 @@
 // result is replaced atomically and only when asked (--force).
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -83,10 +84,34 @@ struct RunData {
   std::vector<double> final_x, final_y, final_vx, final_vy, final_omega;
 };
 
+// The most a run of `sc` writes: n disks, its steps, energy samples and
+// snapshot frames, tracked particles. Readers check every size a file declares
+// against these before they allocate for it (a scene's own checks bound n and
+// the step count).
+struct RecordBounds {
+  std::uint64_t n, steps, samples, frames;
+  std::size_t tracked;
+};
+RecordBounds record_bounds(const Scene& sc);
+
 // Reads a finished run file, a .partial of a running or killed run (opened in
 // SWMR-read mode), or throws InputError with a clear message for a file that is not a granflow
 // run file, is truncated, lacks a group, or has another format version.
 RunData read_run_file(const std::string& path);
+// Snapshot frames [0, frames) of every group a run of `sc` writes, read from
+// `path` at most 256 frames at a time, each shape checked against the scene
+// first: what --resume copies from a killed run's file (and what its probe
+// reads in a child first). `take` sees each block; steps and times hold the
+// group's first `frames` entries.
+struct SnapshotBlock {
+  std::string group;  // position | velocity | angular_velocity
+  std::vector<std::int64_t> steps;
+  std::vector<double> times;
+  hsize_t first = 0, count = 0;
+  std::vector<double> values;  // frames [first, first + count)
+};
+void read_snapshot_frames(const std::string& path, const Scene& sc, std::int64_t frames,
+                          const std::function<void(const SnapshotBlock&)>& take);
 // Positions (x, y interleaved, n pairs) of snapshot frame k.
 std::vector<double> read_snapshot_positions(const std::string& path, std::size_t frame);
 

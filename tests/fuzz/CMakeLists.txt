@@ -27,3 +27,20 @@ if(GRANFLOW_TESTS)
   add_executable(fuzz_make_corpus EXCLUDE_FROM_ALL make_corpus.cpp)
   target_link_libraries(fuzz_make_corpus PRIVATE granflow::sim)
 endif()
+# Every finding through every command that reads it, with the exit code and the
+# one-line message it must give, in bounded time and memory
+# (findings/expected.tsv; ctest fuzz.replay.finding.ID).
+if(GRANFLOW_TESTS)
+  add_executable(replay_finding replay_finding.cpp)
+  set(GRANFLOW_FINDINGS_TABLE ${CMAKE_CURRENT_SOURCE_DIR}/findings/expected.tsv)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${GRANFLOW_FINDINGS_TABLE})
+  file(READ ${GRANFLOW_FINDINGS_TABLE} findings_text)
+  # Only the IDs are taken here: the messages hold ';', CMake's list separator.
+  string(REGEX MATCHALL "\n[A-Za-z0-9_.-]+\t" finding_ids "\n${findings_text}")  # (MATCHALL re-anchors ^ at each match)
+  foreach(id IN LISTS finding_ids)
+    string(STRIP "${id}" id)
+    add_test(NAME fuzz.replay.finding.${id}
+      COMMAND replay_finding $<TARGET_FILE:granflow> ${GRANFLOW_FINDINGS_TABLE} ${id})
+    set_tests_properties(fuzz.replay.finding.${id} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

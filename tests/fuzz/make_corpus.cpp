@@ -5,6 +5,7 @@
 //   fuzz_make_corpus RUN.h5 CHECKPOINT.ckpt OUTDIR
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -95,6 +96,47 @@ void int_array_attr(hid_t obj, const char* name, std::vector<std::int64_t> v) {
   h5::write_attr(obj, name, v);
 }
 
+// A dataset of `rows` zeros, chunked and deflated: a few hundred bytes in the
+// file, so that only the scene (not the file's size) can say it is too long.
+void compressed_zeros(hid_t f, const char* path, hsize_t rows, std::vector<hsize_t> row = {}) {
+  if (H5Lexists(f, path, H5P_DEFAULT) > 0) remove_link(f, path);
+  std::vector<hsize_t> dims{rows}, chunk{std::min<hsize_t>(rows, 65536)};
+  for (hsize_t r : row) {
+    dims.push_back(r);
+    chunk.push_back(r);
+  }
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+  H5Pset_deflate(dcpl, 9);
+  const hid_t d = H5Dcreate2(f, path, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  need(d >= 0, std::string("create ") + path);
+  hsize_t total = 1;
+  for (hsize_t k : dims) total *= k;
+  const std::vector<double> zeros(total, 0.0);
+  need(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, zeros.data()) >= 0, std::string("write ") + path);
+  H5Dclose(d);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+}
+
+// An attribute of `count` integers where one belongs: H5Aread would write
+// them all into the one it is read into.
+void int_attr_array(hid_t obj, const char* name, std::size_t count) {
+  if (H5Aexists(obj, name) > 0) remove_attr(obj, name);
+  h5::write_attr(obj, name, std::vector<std::int64_t>(count, 3));
+}
+
+// A scene_text with one line replaced (or added at the end of its section).
+std::string edited_scene(hid_t f, const std::string& key, const std::string& line) {
+  std::string text = h5::read_attr_string(f, "scene_text");
+  const std::size_t at = text.find("\n" + key + " = ");
+  need(at != std::string::npos, "no " + key + " in scene_text");
+  const std::size_t end = text.find('\n', at + 1);
+  text.replace(at + 1, end - at - 1, line);
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,6 +197,59 @@ int main(int argc, char** argv) {
       remove_attr(g, "x_f");
       H5Gclose(g);
     });
+    // Sizes and attributes checked against the scene the file carries.
+    variant(run, out, "run-n-huge.h5", [](hid_t f) { h5::write_attr(f, "scene.n", std::int64_t{4611686018427387904}); });
+    variant(run, out, "run-scene-text-n-huge.h5", [](hid_t f) {
+      h5::write_attr(f, "scene_text", edited_scene(f, "n", "n = 4611686018427387904"));
+      h5::write_attr(f, "scene.n", std::int64_t{4611686018427387904});
+    });
+    variant(run, out, "run-n_s-contradicts.h5", [](hid_t f) { h5::write_attr(f, "scene.n_s", std::int64_t{7}); });
+    variant(run, out, "run-L-contradicts.h5", [](hid_t f) { h5::write_attr(f, "L", 1e300); });
+    variant(run, out, "run-dt-contradicts.h5", [](hid_t f) { h5::write_attr(f, "scene.dt", 1e-300); });
+    variant(run, out, "run-epsilon-contradicts.h5", [](hid_t f) { h5::write_attr(f, "model.epsilon", 0.5); });
+    variant(run, out, "run-n-array.h5", [](hid_t f) { int_attr_array(f, "scene.n", 1000); });
+    variant(run, out, "run-format-version-array.h5", [](hid_t f) { int_attr_array(f, "format_version", 64); });
+    variant(run, out, "run-steps-done-huge.h5", [](hid_t f) { h5::write_attr(f, "steps_done", std::int64_t{1} << 60); });
+    variant(run, out, "run-mean_E-million-compressed.h5", [](hid_t f) {
+      compressed_zeros(f, "observables/mean_E/value", 1000000);
+    });
+    variant(run, out, "run-position-wrong-n.h5", [](hid_t f) {
+      compressed_zeros(f, "particles/all/position/value", 2, {100000, 2});
+    });
+    variant(run, out, "run-final-x-million.h5", [](hid_t f) { compressed_zeros(f, "final_state/x", 1000000); });
+    variant(run, out, "run-crossing-particle-zero.h5", [](hid_t f) {  // one crossing, of a disk numbered 0 (they start at 1)
+      replace_dataset<std::int64_t>(f, "crossings/step", H5T_NATIVE_INT64, {1});
+      replace_dataset<double>(f, "crossings/time", H5T_NATIVE_DOUBLE, {1e-4});
+      replace_dataset<std::int32_t>(f, "crossings/particle", H5T_NATIVE_INT32, {0});
+      replace_dataset<std::int8_t>(f, "crossings/direction", H5T_NATIVE_INT8, {1});
+    });
+    variant(run, out, "run-energy-steps-reversed.h5", [](hid_t f) {
+      auto steps = h5::read_ints(f, "observables/mean_E/step");
+      std::reverse(steps.begin(), steps.end());
+      replace_dataset<std::int64_t>(f, "observables/mean_E/step", H5T_NATIVE_INT64, steps);
+    });
+    // Links and storage that lead out of the file.
+    variant(run, out, "run-external-link.h5", [](hid_t f) {
+      remove_link(f, "observables");
+      need(H5Lcreate_external("/dev/zero", "/observables", f, "observables", H5P_DEFAULT, H5P_DEFAULT) >= 0, "elink");
+    });
+    variant(run, out, "run-soft-link.h5", [](hid_t f) {
+      remove_link(f, "crossings");
+      need(H5Lcreate_soft("/observables/mean_E", f, "crossings", H5P_DEFAULT, H5P_DEFAULT) >= 0, "soft link");
+    });
+    variant(run, out, "run-external-storage.h5", [](hid_t f) {
+      const char* path = "observables/mean_E/time";
+      const hsize_t rows = h5::dims_of(f, path)[0];
+      remove_link(f, path);
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      need(H5Pset_external(dcpl, "/dev/zero", 0, rows * 8) >= 0, "external");
+      const hid_t space = H5Screate_simple(1, &rows, nullptr);
+      const hid_t d = H5Dcreate2(f, path, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+      need(d >= 0, "create external");
+      H5Dclose(d);
+      H5Sclose(space);
+      H5Pclose(dcpl);
+    });
     // ---- checkpoints ----
     variant(ckpt, out, "ckpt-version-2.ckpt", [](hid_t f) { h5::write_attr(f, "format_version", std::int64_t{2}); });
     variant(ckpt, out, "ckpt-incomplete.ckpt", [](hid_t f) { remove_attr(f, "complete"); });
@@ -195,6 +290,12 @@ int main(int argc, char** argv) {
     variant(ckpt, out, "ckpt-no-state-x.ckpt", [](hid_t f) { remove_link(f, "state/x"); });
     variant(ckpt, out, "ckpt-energy-mismatch.ckpt",
             [](hid_t f) { replace_dataset<double>(f, "energy/mean_E", H5T_NATIVE_DOUBLE, {0.0, 1.0, 2.0}); });
+    variant(ckpt, out, "ckpt-frames-huge.ckpt", [](hid_t f) { h5::write_attr(f, "frames", std::int64_t{1} << 40); });
+    variant(ckpt, out, "ckpt-x-million-compressed.ckpt", [](hid_t f) { compressed_zeros(f, "state/x", 1000000); });
+    variant(ckpt, out, "ckpt-step-array.ckpt", [](hid_t f) { int_attr_array(f, "step", 1000); });
+    variant(ckpt, out, "ckpt-scene-text-n-huge.ckpt", [](hid_t f) {
+      h5::write_attr(f, "scene_text", edited_scene(f, "n", "n = 4611686018427387904"));
+    });
     variant(ckpt, out, "ckpt-x-as-int.ckpt",
             [](hid_t f) { replace_dataset<std::int64_t>(f, "state/x", H5T_NATIVE_INT64, {0, 1, 2}); });
   } catch (const std::exception& e) {

@@ -108,9 +108,16 @@ TEST(RunFile, HostileFilesGetTheirExactMessage) {
     sim::h5::write_attr(f, "scene_text", std::string("[scene]\n"));
     sim::h5::write_attr(f, "completed", std::int64_t{1});
     sim::h5::write_attr(f, "end", std::string("completed"));
-    sim::h5::write_attr(f, "L", 20.04);
-    sim::h5::write_attr(f, "scene.dt", 1e-4);
-    sim::h5::write_attr(f, "scene.n", std::int64_t{20});
+    // Every attribute the reader checks against the scene_text, agreeing with it.
+    const sim::Scene sc = sim::parse_scene_text("[scene]\n", "test");
+    sim::h5::write_attr(f, "L", sc.L());
+    sim::h5::write_attr(f, "scene.dt", sc.dt);
+    sim::h5::write_attr(f, "scene.n", sc.n);
+    sim::h5::write_attr(f, "scene.n_s", std::int64_t{sc.n_s});
+    sim::h5::write_attr(f, "scene.t_end", sc.t_end);
+    sim::h5::write_attr(f, "model.epsilon", sc.epsilon);
+    sim::h5::write_attr(f, "output.energy_every", sc.energy_every);
+    sim::h5::write_attr(f, "output.snapshot_every", sc.snapshot_every);
   }
   EXPECT_EQ(read_error(dir + "/nogroup.h5"), "'" + dir + "/nogroup.h5': missing group 'observables/mean_E'");
   // A run file from another format version.
