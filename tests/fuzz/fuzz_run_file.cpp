@@ -1,6 +1,6 @@
 // Fuzz target: bytes -> a file -> the readers of what `granflow run` writes:
 // read_run_file (granflow energy, analyze, --resume of a killed run),
-// read_snapshot_positions, and the checkpoint path of --resume
+// read_snapshot_positions, read_snapshot_frames (what --resume copies), and the checkpoint path of --resume
 // (read_checkpoint_info, parse_scene_text of its scene, restore_checkpoint, a
 // step). HDF5 itself is not instrumented: what is fuzzed is what granflow does
 // with whatever HDF5 hands back.
@@ -87,9 +87,15 @@ void try_run_file(const std::string& path) {
       }
     }
   }
-  // --resume of a killed run before its first checkpoint starts over from this.
+  // --resume of a killed run before its first checkpoint starts over from this;
+  // after one, it copies the frames the checkpoint counts.
   try {
-    (void)sim::parse_scene_text(d.scene_text, "'" + path + "'");
+    const sim::Scene sc = sim::parse_scene_text(d.scene_text, "'" + path + "'");
+    try {
+      sim::read_snapshot_frames(path, sc, static_cast<std::int64_t>(d.snapshot_step.size()), [](const sim::SnapshotBlock&) {});
+    } catch (const sim::InputError& e) {
+      expect_names_file(e, path, "read_snapshot_frames");
+    }
   } catch (const sim::InputError&) {
   }
 }

@@ -82,24 +82,57 @@ energy "E_tracked particles as text" "$RF/run-tracked-text.h5"
 energy "a checkpoint instead of a run file" "$RF/real-killed.ckpt"
 energy "finding R1: damaged checksummed block, SWMR-read retries" "$RF/finding-swmr-retries-forever.h5"
 energy "HDF5 bug H1: crafted object header" "$ROOT/tests/fuzz/findings/hdf5/heap-overflow-H5O__msg_iterate_real-H5Aexists.h5"
+energy "finding R3: the 19 KB file that hung every reader" "$ROOT/tests/fuzz/findings/run_file-oom-ff3b4567.h5"
+energy "scene.n = 2^62 (attribute only)" "$RF/run-n-huge.h5"
+energy "scene.n = 2^62 in scene_text too" "$RF/run-scene-text-n-huge.h5"
+energy "scene.n an array of 1000 integers" "$RF/run-n-array.h5"
+energy "scene.n_s contradicts scene_text" "$RF/run-n_s-contradicts.h5"
+energy "L = 1e300" "$RF/run-L-contradicts.h5"
+energy "scene.dt = 1e-300" "$RF/run-dt-contradicts.h5"
+energy "steps_done = 2^60" "$RF/run-steps-done-huge.h5"
+energy "mean_E/value: 10^6 rows, deflated into 1 KB" "$RF/run-mean_E-million-compressed.h5"
+energy "final_state/x: 10^6 values, deflated" "$RF/run-final-x-million.h5"
+energy "snapshots of 100000 disks where n = 3" "$RF/run-position-wrong-n.h5"
+energy "energy steps out of order" "$RF/run-energy-steps-reversed.h5"
+energy "a crossing of disk 0" "$RF/run-crossing-particle-zero.h5"
+energy "observables: an external link to /dev/zero" "$RF/run-external-link.h5"
+energy "crossings: a soft link" "$RF/run-soft-link.h5"
+energy "mean_E/time stored in /dev/zero (external storage)" "$RF/run-external-storage.h5"
+row "analyze: finding R3" "$G" analyze "$ROOT/tests/fuzz/findings/run_file-oom-ff3b4567.h5"
+row "analyze: scene.n = 2^62" "$G" analyze "$RF/run-n-huge.h5"
 resume() {  # resume DESCRIPTION CHECKPOINT
   cp "$2" killed.h5.ckpt
   row "$1" "$G" run -q --resume killed.h5
   rm -f killed.h5.ckpt killed.h5.partial
 }
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: checkpoint with format_version = 2" "$RF/ckpt-version-2.ckpt"
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: half-written checkpoint" "$RF/real-killed-half-written.ckpt"
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: state/x of 5 values for n = 3" "$RF/ckpt-x-longer.ckpt"
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: pair list pointing at disk 1000000" "$RF/ckpt-pairs-bad-index.ckpt"
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: step = 2^62" "$RF/ckpt-step-huge.ckpt"
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: frames = -1" "$RF/ckpt-frames-negative.ckpt"
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: finding R2, a NaN position" "$RF/finding-ckpt-nan-position.ckpt"
-cp "$RF/real-killed.h5.partial" killed.h5.partial
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
 resume "--resume: HDF5 bug H2, damaged local heap" "$ROOT/tests/fuzz/findings/hdf5/segv-H5F__accum_read-H5HL_protect.ckpt"
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
+resume "--resume: finding R3 as the checkpoint" "$ROOT/tests/fuzz/findings/run_file-oom-ff3b4567.h5"
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
+resume "--resume: state/x of 10^6 values, deflated" "$RF/ckpt-x-million-compressed.ckpt"
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
+resume "--resume: frames = 2^40" "$RF/ckpt-frames-huge.ckpt"
+cp "$RF/real-spin.h5" killed.h5.partial  # any partial: the checkpoint is read first
+resume "--resume: step an array of 1000" "$RF/ckpt-step-array.ckpt"
+cp "$ROOT/tests/fuzz/findings/run_file-oom-ff3b4567.h5" killed.h5.partial
+row "--resume: finding R3 as the .partial (no checkpoint)" "$G" run -q --resume killed.h5
+rm -f killed.h5.partial
+cp "$RF/real-killed.ckpt" killed.h5.ckpt
+cp "$RF/run-position-wrong-n.h5" killed.h5.partial
+row "--resume: a good checkpoint beside a .partial whose snapshots hold 100000 disks" "$G" run -q --resume killed.h5
+rm -f killed.h5.partial killed.h5.ckpt

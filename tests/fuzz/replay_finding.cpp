@@ -10,6 +10,9 @@
 //   run        as R.h5, to `granflow COMMAND R.h5` (energy, analyze)
 //   partial    as R.h5.partial, to `granflow run -q --resume R.h5`
 //   checkpoint as R.h5.ckpt beside a good R.h5.partial, to the same
+//   partial-after-checkpoint  as R.h5.partial beside the good checkpoint of the
+//              seed corpus (corpus/run_file/real-killed.ckpt), to the same:
+//              what --resume copies from the partial is read after the checkpoint
 // MESSAGE may hold {FILE}: the path the command was given (R.h5, R.h5.partial
 // or R.h5.ckpt). Exit 0 when everything holds; 1 with what differed.
 #include <signal.h>
@@ -69,6 +72,11 @@ int main(int argc, char** argv) {
     fs::copy_file(finding, run);
     given = run;
     args.insert(args.end(), {command, run});
+  } else if (as == "partial-after-checkpoint") {
+    given = run + ".partial";
+    fs::copy_file(fs::path(table).parent_path() / "../corpus/run_file/real-killed.ckpt", run + ".ckpt");
+    fs::copy_file(finding, given);
+    args.insert(args.end(), {"run", "-q", "--resume", run});
   } else if (as == "partial" || as == "checkpoint") {
     given = as == "partial" ? run + ".partial" : run + ".ckpt";
     if (as == "checkpoint") {  // first: a new run removes any checkpoint beside it
@@ -83,7 +91,8 @@ int main(int argc, char** argv) {
     fs::copy_file(finding, given);
     args.insert(args.end(), {"run", "-q", "--resume", run});
   } else {
-    std::fprintf(stderr, "replay_finding: AS must be run, partial or checkpoint, not '%s'\n", as.c_str());
+    std::fprintf(stderr, "replay_finding: AS must be run, partial, checkpoint or partial-after-checkpoint, not '%s'\n",
+                 as.c_str());
     return 2;
   }
   const std::string want_message = replace_all(row[5], "{FILE}", given);
@@ -138,7 +147,7 @@ int main(int argc, char** argv) {
   check(seconds < kSecondsAllowed, "took " + std::to_string(seconds) + " s");
   check(use.ru_maxrss < kKilobytesAllowed, "largest resident size " + std::to_string(use.ru_maxrss) + " kB");
   check(after == before, "the file was changed");
-  check(!fs::exists(run) || as != "partial", "a run file was made");
+  check(as == "run" || !fs::exists(run), "a run file was made");
   std::printf("replay_finding: %s (%s) via %s %s: exit %d in %.2f s, at most %ld kB resident%s\n", id.c_str(),
               fs::path(finding).filename().c_str(), as.c_str(), command.c_str(), code, seconds, use.ru_maxrss, failed ? " -- FAILED" : "");
   fs::remove_all(dir);
