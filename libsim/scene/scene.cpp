@@ -1,8 +1,10 @@
 #include "libsim/scene/scene.hpp"
 
 #include <boost/program_options.hpp>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -304,11 +306,24 @@ Scene parse_scene_text(std::string_view text, std::string_view origin, std::span
 
 Scene load_scene(const std::string& path, std::span<const std::string> overrides) {
   if (path.empty()) return parse_scene_text("", "the built-in default scene", overrides);
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw InputError("cannot open scene file '" + path + "'");
+  // A FIFO would block the open, a device never end.
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError("scene file '" + path + "' is not a regular file (a folder, a FIFO or a device)");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("cannot open scene file '" + path + "'");
-  std::ostringstream buf;
-  buf << f.rdbuf();
-  std::string text = buf.str();
+  // 64 MiB holds a list layout of about 10^6 disks. Read at most one byte more
+  // than the file's size, so that a file that grows while it is read is
+  // bounded too.
+  constexpr std::size_t kMaxSceneBytes = 64u << 20;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  std::string text(ec ? 0 : static_cast<std::size_t>(std::min<std::uintmax_t>(size, kMaxSceneBytes)) + 1, '\0');
+  f.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(f.gcount()));
+  if (!ec && size > kMaxSceneBytes)
+    throw InputError("scene file '" + path + "' is larger than 64 MiB; granflow reads scene files up to that size");
   if (text.find('\0') != std::string::npos) throw InputError("scene file '" + path + "' is not text (it holds NUL bytes)");
   // An empty file is more likely a mistake than a wish for every default (which
   // `granflow run` without a scene gives).

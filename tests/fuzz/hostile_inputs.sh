@@ -58,6 +58,12 @@ row "--set scene.name=a#b" "$G" run -q --set 'scene.name=a#b' -o out.h5
 row "--set without '='" "$G" run -q --set scene.n -o out.h5
 energy() { row "$1" "$G" energy "$2"; }
 energy "missing run file" "$T/no-such.h5"
+mkfifo "$T/fifo.h5"
+energy "a FIFO (its open would block)" "$T/fifo.h5"
+energy "a device: /dev/zero" /dev/zero
+scene "a scene file that is a device: /dev/zero" /dev/zero
+truncate -s 70M "$T/big.ini"
+scene "a scene file of 70 MB" "$T/big.ini"
 energy "empty file" "$RF/trunc-spin-0.h5"
 energy "not HDF5 (a scene file)" "$RF/other-scene.ini"
 energy "HDF5 signature only" "$RF/other-signature-only.h5"

@@ -1,5 +1,6 @@
 // granflow run as a user meets it: exit codes, messages, files kept safe.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -41,7 +42,35 @@ INSTANTIATE_TEST_SUITE_P(
                "error: scene.rho = 4.990019960079841: no place for disk 2 without overlap after 1000 draws; rho is too "
                "high for alpha = 0.5 (raise scene.alpha)"},
         CliBad{"/nonexistent/scene.ini", 2, "error: cannot open scene file '/nonexistent/scene.ini'"},
-        CliBad{"--bogus", 2, "error: unrecognised option '--bogus'"}));
+        CliBad{"--bogus", 2, "error: unrecognised option '--bogus'"},
+        // A device never ends and a folder is no scene: both refused before reading.
+        CliBad{"/dev/zero", 2, "granflow run: error: scene file '/dev/zero' is not a regular file (a folder, a FIFO or a device)"},
+        CliBad{"/tmp", 2, "granflow run: error: scene file '/tmp' is not a regular file (a folder, a FIFO or a device)"}));
+
+// Whatever a command is handed ends at once with a message: a FIFO (whose open
+// would block for ever), a device, a folder, a file that is not there, a scene
+// file beyond the size limit.
+TEST(Cli, FilesThatAreNotRegularFilesAreRefusedAtOnce) {
+  const std::string dir = test::temp_dir("clififo");
+  const std::string fifo = dir + "/run.h5";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string command : {"energy", "analyze"}) {
+    const auto r = test::granflow_shell("timeout 20 " + std::string(GRANFLOW_BIN) + " " + command + " " + fifo);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_EQ(r.output, "granflow " + command + ": error: '" + fifo + "' is not a regular file (a folder, a FIFO or a device)\n");
+  }
+  const auto e = test::granflow("energy " + dir + "/none.h5");
+  EXPECT_EQ(e.output, "granflow energy: error: '" + dir + "/none.h5' does not exist\n");
+  const auto scene = test::granflow_shell("timeout 20 " + std::string(GRANFLOW_BIN) + " run -q " + fifo + " -o " + dir + "/o.h5");
+  EXPECT_EQ(scene.code, 2);
+  EXPECT_EQ(scene.output, "granflow run: error: scene file '" + fifo + "' is not a regular file (a folder, a FIFO or a device)\n");
+  const std::string big = dir + "/big.ini";
+  ASSERT_EQ(truncate((std::ofstream(big), big.c_str()), (64 << 20) + 1), 0);
+  const auto b = test::granflow("run -q " + big + " -o " + dir + "/o.h5");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_EQ(b.output, "granflow run: error: scene file '" + big + "' is larger than 64 MiB; granflow reads scene files up to that size\n");
+  EXPECT_FALSE(fs::exists(dir + "/o.h5"));
+}
 
 TEST(Cli, MissingOutputIsAnError) {
   const auto r = test::granflow("run -q");
