@@ -7,14 +7,10 @@
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
 #include "libsim/run/run.hpp"
+#include "libsim/contact/analytic.hpp"
 #include "libsim/scene/scene.hpp"
 
 namespace granflow::studies {
-
-AnalyticCollision analytic_collision(double k_n, double eta_n, double m_eff) {
-  const double gamma = eta_n / (2.0 * m_eff), w = std::sqrt(k_n / m_eff - gamma * gamma);
-  return {std::exp(-gamma * std::numbers::pi / w), std::numbers::pi / w};
-}
 
 namespace {
 
@@ -130,7 +126,7 @@ RestitutionResult run_restitution(const RestitutionOptions& o) {
     row.e_n_min = rec.real("e_n_min");
     row.e_n_max = rec.real("e_n_max");
     row.contact_time = rec.real("contact_time");
-    const AnalyticCollision a = analytic_collision(sc.coefficients.k_n, sc.coefficients.eta_n, row.m_eff);
+    const sim::contact::AnalyticCollision a = sim::contact::analytic_collision(sc.coefficients, row.m_eff);
     row.e_n_analytic = a.e_n;
     row.contact_time_analytic = a.contact_time;
     row.e_n_error = row.e_n / a.e_n - 1.0;

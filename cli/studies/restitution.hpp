@@ -40,13 +40,7 @@ struct RestitutionResult {
   std::vector<Comparison> comparisons;
 };
 
-// Analytic e_n and contact time of the linear spring-dashpot (no clamp), the
-// contact ending when the overlap returns to zero: e_n = exp(-gamma pi / w),
-// t_c = pi / w, gamma = eta_n / (2 m_eff), w^2 = k_n / m_eff - gamma^2.
-struct AnalyticCollision {
-  double e_n, contact_time;
-};
-AnalyticCollision analytic_collision(double k_n, double eta_n, double m_eff);
+// The analytic e_n and t_c: sim::contact::analytic_collision (libsim/contact/analytic.hpp).
 
 RestitutionResult run_restitution(const RestitutionOptions& options);
 std::vector<Comparison> compare_restitution(const std::vector<RestitutionRow>& rows, const RestitutionOptions& options,

@@ -9,6 +9,7 @@
 #include <limits>
 #include <numbers>
 
+#include "libsim/contact/analytic.hpp"
 #include "libsim/contact/normal.hpp"
 #include "libsim/contact/tangential.hpp"
 #include "libsim/core/errors.hpp"
@@ -177,11 +178,11 @@ double collision_e_n(Integrator& integrator, const ContactMode& mode, const cont
 
 double collision_bound(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, bool repulsive,
                        double up_to, int phases) {
-  const double w0 = mode.omega0(c), g = mode.gamma(c);
+  const double w0 = mode.omega0(c);
   if (mode.kind != ModeKind::normal || !(w0 > 0.0)) return std::numeric_limits<double>::infinity();
   // A (nearly) elastic law returns e_n within round-off of 1 at any dt: "gains
   // energy" then means nothing, and the linear bound alone applies.
-  if (w0 > g && std::exp(-g * std::numbers::pi / std::sqrt(w0 * w0 - g * g)) > 0.99)
+  if (contact::analytic_collision(c, 1.0 / mode.inv_mass).e_n > 0.99)
     return std::numeric_limits<double>::infinity();
   auto gains = [&](double x) {
     for (int k = 0; k < phases; ++k)
@@ -223,8 +224,9 @@ DtCheck check_dt(const Scene& scene) {
   for (const ContactMode& mode : contact_modes(scene)) {
     if (mode.kind == ModeKind::normal && mode.omega0(c) > stiffest) {
       stiffest = mode.omega0(c);
-      const double w0 = mode.omega0(c), g = mode.gamma(c);
-      out.t_c = w0 > g ? std::numbers::pi / std::sqrt(w0 * w0 - g * g) : std::numbers::pi / w0;
+      // Over-damped there is no collision time: pi / omega0 is then the contact's time scale.
+      const double t_c = contact::analytic_collision(c, 1.0 / mode.inv_mass).contact_time;
+      out.t_c = std::isfinite(t_c) ? t_c : std::numbers::pi / mode.omega0(c);
       out.stiffest = mode.name.substr(0, mode.name.find(','));
     }
     auto integrator = make_integrator(scene.integrator);

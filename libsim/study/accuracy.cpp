@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "libsim/contact/analytic.hpp"
 #include "libsim/contact/coefficients.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
@@ -42,11 +43,6 @@ std::string g(double x, int digits = 3) {
 
 Scene make_scene(std::vector<std::string> sets) { return parse_scene_text("", "the accuracy study", sets); }
 
-// Analytic e_n of the linear spring-dashpot without clamp (docs/model.md).
-double analytic_e_n(double m_eff, const contact::Coefficients& c) {
-  const double w0 = std::sqrt(c.k_n / m_eff), gamma = c.eta_n / (2.0 * m_eff);
-  return std::exp(-gamma * std::numbers::pi / std::sqrt(w0 * w0 - gamma * gamma));
-}
 
 // One head-on collision at unit approach speed in the engine, touching down a
 // fraction of a step set by `gap`; returns e_n.
@@ -340,8 +336,8 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
   r.config = c;
   r.footer = footer_text();
   const contact::Coefficients coeff;
-  r.en_pair_analytic = analytic_e_n(0.5, coeff);
-  r.en_base_analytic = analytic_e_n(1.0, coeff);
+  r.en_pair_analytic = contact::analytic_collision(coeff, 0.5).e_n;
+  r.en_base_analytic = contact::analytic_collision(coeff, 1.0).e_n;
 
   if (c.single) {
     say("reference: one disk on the slope, " + c.ref_integrator + " at dt = " + num(c.dt_ref_single));

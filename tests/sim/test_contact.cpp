@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "libsim/contact/analytic.hpp"
 #include "libsim/contact/law.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
@@ -18,9 +19,8 @@ struct Analytic {
   double e_n, t_c;
 };
 Analytic analytic(double m_eff, const Coefficients& c = {}) {
-  const double w0 = std::sqrt(c.k_n / m_eff), gamma = c.eta_n / (2.0 * m_eff);
-  const double w = std::sqrt(w0 * w0 - gamma * gamma);
-  return {std::exp(-gamma * std::numbers::pi / w), std::numbers::pi / w};
+  const auto a = sim::contact::analytic_collision(c, m_eff);
+  return {a.e_n, a.contact_time};
 }
 
 struct Collision {
@@ -81,6 +81,20 @@ Collision phase_average(F collide, double dt, double speed) {
 }
 
 }  // namespace
+
+TEST(Contact, AnOverDampedContactHasNoRestitutionAndNoEnd) {
+  // gamma >= omega0: the overlap never returns to zero (the disks stick).
+  Coefficients c;
+  c.eta_n = 2.0 * std::sqrt(c.k_n * 0.5);  // critical for m_eff = 1/2
+  const auto a = sim::contact::analytic_collision(c, 0.5);
+  EXPECT_EQ(a.e_n, 0.0);
+  EXPECT_TRUE(std::isinf(a.contact_time));
+  c.eta_n *= 0.999;  // just under-damped: a long, nearly dead contact
+  const auto b = sim::contact::analytic_collision(c, 0.5);
+  const double w0 = std::sqrt(c.k_n / 0.5), w = w0 * std::sqrt(1.0 - 0.999 * 0.999);
+  EXPECT_NEAR(b.contact_time, std::numbers::pi / w, 1e-12);  // 0.222, 22 times the paper's t_c
+  EXPECT_NEAR(std::log(b.e_n), -0.999 * w0 * std::numbers::pi / w, 1e-9);  // e_n = 4e-31
+}
 
 TEST(ContactLaw, AnalyticValuesOfPhysicsMd) {
   EXPECT_NEAR(analytic(0.5).e_n, 0.69995, 5e-6);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cli/studies/restitution.hpp"
+#include "libsim/contact/analytic.hpp"
 
 using namespace granflow::studies;
 
@@ -20,10 +21,10 @@ RestitutionResult study(std::vector<double> dts) {
 }  // namespace
 
 TEST(RestitutionStudy, AnalyticValuesOfPhysicsMd) {
-  EXPECT_NEAR(analytic_collision(5e4, 35.68, 0.5).e_n, 0.69995, 5e-6);
-  EXPECT_NEAR(analytic_collision(5e4, 35.68, 0.5).contact_time, 0.0100, 5e-5);
-  EXPECT_NEAR(analytic_collision(5e4, 35.68, 1.0).e_n, 0.77768, 1e-5);
-  EXPECT_NEAR(analytic_collision(5e4, 35.68, 1.0).contact_time, 0.0141, 5e-5);
+  EXPECT_NEAR(granflow::sim::contact::analytic_collision({}, 0.5).e_n, 0.69995, 5e-6);
+  EXPECT_NEAR(granflow::sim::contact::analytic_collision({}, 0.5).contact_time, 0.0100, 5e-5);
+  EXPECT_NEAR(granflow::sim::contact::analytic_collision({}, 1.0).e_n, 0.77768, 1e-5);
+  EXPECT_NEAR(granflow::sim::contact::analytic_collision({}, 1.0).contact_time, 0.0141, 5e-5);
 }
 
 struct DtCase {
