@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "libsim/core/random.hpp"
+#include "libsim/integrate/integrator.hpp"
 #include "libsim/observe/energy.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
@@ -113,7 +118,62 @@ TEST_P(Conservation, ElasticEnergyDriftIsBounded) {
   RecordProperty("relative_energy_drift", std::to_string(worst));
 }
 
-INSTANTIATE_TEST_SUITE_P(Integrators, Conservation, ::testing::Values("gear3", "verlet"));
+namespace {
+// Every integrator of the registry: a new one is tested without a line here.
+std::vector<std::string> integrator_names() {
+  std::vector<std::string> out;
+  for (const auto& e : sim::integrators()) out.emplace_back(e.name);
+  return out;
+}
+std::string by_name(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
+}  // namespace
+
+INSTANTIATE_TEST_SUITE_P(Integrators, Conservation, ::testing::ValuesIn(integrator_names()), by_name);
+
+// Never trust a declared order: each integrator's global error on a smooth
+// problem (the oscillator x'' = -x - 2 g x', started from its exact
+// derivatives, error at t = 20) falls as dt^p. Undamped (a force of the
+// position only) p is at least the nominal order of every integrator (gear3:
+// 4.0, one more). Damped, gear3 and gear6 keep theirs and velocity
+// Verlet is first order: its dashpot sees the half-step velocity (as LAMMPS
+// does), which lags the velocity by O(dt) (docs/accuracy.md).
+double order_on_oscillator(const std::string& name, double g) {
+  auto error = [&](double dt) {
+    const double w = 1.0, wd = std::sqrt(w * w - g * g);
+    auto exact = [&](int k, double t) {  // x = e^{-gt}(cos wd t + (g/wd) sin wd t); d^k/dt^k by powers of the root
+      const std::complex<double> l(-g, wd), A = 0.5 * std::complex<double>(1.0, -g / wd);
+      return 2.0 * std::real(A * std::pow(l, k) * std::exp(l * t));
+    };
+    auto it = sim::make_integrator(name);
+    double q = exact(0, 0), v = exact(1, 0), a = exact(2, 0);
+    const sim::Channel ch{&q, &v, &a};
+    it->bind(std::span(&ch, 1), 1);
+    it->start();
+    const auto own = it->own_arrays();  // derivatives 2, 3, ... of the one channel
+    for (std::size_t k = 0; k < own.size(); ++k) (*own[k].second)[0] = exact(2 + static_cast<int>(k), 0.0);
+    const long n = std::lround(20.0 / dt);
+    for (long s = 0; s < n; ++s) {
+      it->predict(dt);
+      a = -w * w * q - 2 * g * v;
+      it->correct(dt);
+    }
+    return std::abs(q - exact(0, static_cast<double>(n) * dt));
+  };
+  return std::log2(error(0.02) / error(0.01));
+}
+
+class NominalOrder : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NominalOrder, GlobalErrorFallsAtTheDeclaredOrder) {
+  const int nominal = sim::make_integrator(GetParam())->nominal_order();
+  const double undamped = order_on_oscillator(GetParam(), 0.0), damped = order_on_oscillator(GetParam(), 0.1);
+  RecordProperty("observed_order_undamped", std::to_string(undamped));
+  RecordProperty("observed_order_damped", std::to_string(damped));
+  EXPECT_GE(undamped, nominal - 0.25) << GetParam();  // gear3 does better here: 4.0
+  EXPECT_NEAR(damped, GetParam() == "verlet" ? 1.0 : nominal, 0.25) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, NominalOrder, ::testing::ValuesIn(integrator_names()), by_name);
 
 class Groove : public ::testing::TestWithParam<double> {};
 
