@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <ostream>
 #include <vector>
 
 #include "libanalysis/spectra/autocorrelation.hpp"
@@ -13,6 +14,11 @@
 #include "synthetic.hpp"
 
 namespace ga = granflow::analysis;
+
+namespace granflow::analysis {
+// gtest prints a case by its name, not its bytes (found by ADL).
+inline void PrintTo(Window w, std::ostream* os) { *os << (w == Window::hann ? "hann" : "rectangular"); }
+}  // namespace granflow::analysis
 
 namespace {
 

@@ -1,5 +1,7 @@
 // granflow run as a user meets it: exit codes, messages, files kept safe.
 #include <gtest/gtest.h>
+
+#include <ostream>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -21,6 +23,8 @@ struct CliBad {
   int code;
   const char* message;
 };
+// ctest and gtest print a case by its values, not its bytes.
+inline void PrintTo(const CliBad& c, std::ostream* os) { *os << "run " << c.args << " -> exit " << c.code; }
 class CliErrors : public ::testing::TestWithParam<CliBad> {};
 
 TEST_P(CliErrors, ExitCodeAndMessage) {

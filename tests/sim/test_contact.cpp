@@ -1,6 +1,8 @@
 // The contact law and single collisions against their analytic values.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <cmath>
 #include <numbers>
 
@@ -129,6 +131,8 @@ TEST(ContactLaw, TangentialRespectsCoulombCapAndCappedResetsHistory) {
 struct RestitutionCase {
   double dt, tolerance;
 };
+// ctest and gtest print a case by its values, not its bytes.
+inline void PrintTo(const RestitutionCase& c, std::ostream* os) { *os << "dt " << c.dt << ", tolerance " << c.tolerance; }
 class Restitution : public ::testing::TestWithParam<RestitutionCase> {};
 
 TEST_P(Restitution, FreePairHeadOn) {

@@ -4,6 +4,8 @@
 // asserts a stated bound.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -127,6 +129,8 @@ struct ImpactCase {
   bool on_base;
   double speed;
 };
+// ctest and gtest print a case by its values, not its bytes.
+inline void PrintTo(const ImpactCase& c, std::ostream* os) { *os << (c.on_base ? "on the base" : "free pair") << ", speed " << c.speed; }
 class FastImpact : public ::testing::TestWithParam<ImpactCase> {};
 
 TEST_P(FastImpact, NoPassThroughOverlapBelowHalfDAndAnalyticRestitution) {
@@ -181,6 +185,7 @@ INSTANTIATE_TEST_SUITE_P(Table, FastImpact,
 struct LongContactCase {
   std::string integrator, tangential;
 };
+inline void PrintTo(const LongContactCase& c, std::ostream* os) { *os << c.integrator << ", tangential = " << c.tangential; }
 class LongContact : public ::testing::TestWithParam<LongContactCase> {};
 
 TEST_P(LongContact, SpinningInAGrooveCappedIsPassivePaperGivesEnergyBack) {
@@ -290,6 +295,7 @@ struct GrazingCase {
   bool on_base;
   double angle_deg;  // between the approach velocity and the line of centres at touch-down
 };
+inline void PrintTo(const GrazingCase& c, std::ostream* os) { *os << (c.on_base ? "on the base" : "free pair") << ", " << c.angle_deg << " degrees"; }
 class Grazing : public ::testing::TestWithParam<GrazingCase> {};
 
 TEST_P(Grazing, FiniteForcesNoSpinBlowUpNoEnergyGain) {
@@ -547,6 +553,7 @@ struct CoincidentCase {
   const char* y;
   const char* message;  // empty: accepted
 };
+inline void PrintTo(const CoincidentCase& c, std::ostream* os) { *os << "x = " << c.x << ", y = " << c.y; }
 class Coincident : public ::testing::TestWithParam<CoincidentCase> {};
 
 TEST_P(Coincident, RefusedWithAClearMessage) {

@@ -1,6 +1,8 @@
 // Scene files: defaults, overrides, and every kind of bad input with its message.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include "libsim/core/errors.hpp"
 #include "libsim/scene/scene.hpp"
 
@@ -56,6 +58,8 @@ struct BadInput {
   const char* set;
   const char* message;
 };
+// ctest and gtest print a case by its values, not its bytes.
+inline void PrintTo(const BadInput& c, std::ostream* os) { *os << "ini \"" << (c.ini ? c.ini : "") << "\", --set \"" << (c.set ? c.set : "") << "\""; }
 
 class SceneErrors : public ::testing::TestWithParam<BadInput> {};
 

@@ -2,6 +2,8 @@
 // checked against direct simulation, and what `granflow run` says about dt.
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -75,6 +77,8 @@ struct BoundCase {
   const char* integrator;
   double pair_normal, base_normal, pair_tangential, base_tangential;  // omega0 dt_max
 };
+// ctest and gtest print a case by its values, not its bytes.
+inline void PrintTo(const BoundCase& c, std::ostream* os) { *os << c.integrator; }
 class Bounds : public ::testing::TestWithParam<BoundCase> {};
 
 // The paper's parameters (Table 1): zeta = gamma / omega0 = 0.113 (pair), 0.080 (base),
@@ -132,6 +136,7 @@ struct DirectCase {
   const char* integrator;
   const ContactMode* mode;
 };
+inline void PrintTo(const DirectCase& c, std::ostream* os) { *os << c.integrator << ", " << c.mode->name; }
 class DirectOscillation : public ::testing::TestWithParam<DirectCase> {};
 
 TEST_P(DirectOscillation, BoundedJustBelowTheBoundAndGrowingJustAbove) {

@@ -2,6 +2,8 @@
 // and the comparison with the paper's "around 0.7".
 #include <gtest/gtest.h>
 
+#include <ostream>
+
 #include <cmath>
 
 #include "cli/studies/restitution.hpp"
@@ -30,6 +32,8 @@ TEST(RestitutionStudy, AnalyticValuesOfPhysicsMd) {
 struct DtCase {
   double dt, tolerance;
 };
+// ctest and gtest print a case by its values, not its bytes.
+inline void PrintTo(const DtCase& c, std::ostream* os) { *os << "dt " << c.dt << ", tolerance " << c.tolerance; }
 class RestitutionDt : public ::testing::TestWithParam<DtCase> {};
 
 TEST_P(RestitutionDt, WithinToleranceOfAnalytic) {
