@@ -14,6 +14,12 @@ add_library(granflow_sim
   run/throughput.cpp
   study/accuracy.cpp
   io/h5.cpp
+  io/h5_rows.cpp
+  io/xdmf.cpp
+  io/lammps_dump_writer.cpp
+  io/extxyz.cpp
+  io/atomic_file.cpp
+  io/frames.cpp
   io/run_file.cpp
   io/checkpoint.cpp
   io/probe.cpp)

@@ -11,7 +11,10 @@ PACKAGES=(g++ cmake make pkg-config git
   libeigen3-dev libfftw3-dev libgsl-dev libhdf5-dev hdf5-tools
   libboost-program-options-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
-  libopenmpi-dev openmpi-bin)
+  libopenmpi-dev openmpi-bin
+  # The programs the exports are tested with (tests/export): ParaView's
+  # pvpython, ASE, LAMMPS. About 1.1 GB installed, 195 MB to download.
+  paraview python3-paraview python3-ase lammps)
 PACKAGES+=("${GRANFLOW_EXTRA_PACKAGES[@]:-}")
 
 source "$ROOT/scripts/install_missing.sh"

@@ -9,6 +9,8 @@
 #include "libsim/core/units.hpp"
 #include "libsim/core/version.hpp"
 #include "libsim/io/checkpoint.hpp"
+#include "libsim/io/h5_rows.hpp"
+#include "libsim/scene/initial.hpp"
 
 namespace granflow::sim {
 
@@ -43,13 +45,66 @@ std::string utc_now() {
   return buf;
 }
 
-void position_group(hid_t particles, const char* name, std::size_t n, std::size_t dim) {
+// Units of the datasets, in H5MD's notation (space-separated factors with
+// exponents) over the run's unit system d, m, tau (root attribute `units`).
+constexpr const char* kUnitTime = "tau";
+constexpr const char* kUnitLength = "d";
+constexpr const char* kUnitVelocity = "d tau-1";
+constexpr const char* kUnitAngle = "rad";
+constexpr const char* kUnitAngularVelocity = "rad tau-1";
+constexpr const char* kUnitEnergy = "m d+2 tau-2";
+
+void set_unit(hid_t loc, const std::string& dataset, const char* unit) {
+  h5::Handle d(H5Dopen2(loc, dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.valid()) throw std::runtime_error("HDF5: cannot open dataset " + dataset + " to set its unit");
+  h5::write_attr(d, "unit", std::string(unit));
+}
+
+// An H5MD time-dependent element: step, time and value [F, n(, dim)].
+void time_series_group(hid_t particles, const char* name, std::size_t n, std::size_t dim, hid_t type,
+                       const char* unit) {
   h5::Handle g = h5::create_group(particles, name);
   h5::Appendable(g, "step", H5T_NATIVE_INT64, {}, 64);
   h5::Appendable(g, "time", H5T_NATIVE_DOUBLE, {}, 64);
   std::vector<hsize_t> row{static_cast<hsize_t>(n)};
   if (dim > 1) row.push_back(dim);
-  h5::Appendable(g, "value", H5T_NATIVE_DOUBLE, row, 1);
+  h5::Appendable(g, "value", type, row, 1);
+  set_unit(g, "time", kUnitTime);
+  if (unit) set_unit(g, "value", unit);
+}
+
+void write_int32_dataset(hid_t loc, const std::string& name, const std::vector<std::int32_t>& v) {
+  const hsize_t dims[1] = {static_cast<hsize_t>(v.size())};
+  h5::Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  h5::Handle d(H5Dcreate2(loc, name.c_str(), H5T_NATIVE_INT32, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  if (!space.valid() || !d.valid() || (!v.empty() && H5Dwrite(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0))
+    throw std::runtime_error("HDF5: cannot write dataset " + name);
+}
+
+// The H5MD box of a particles group: x periodic with edge L, y open.
+void write_box(hid_t particles, double L) {
+  h5::Handle box = h5::create_group(particles, "box");
+  h5::write_attr(box, "dimension", std::int64_t{2});
+  h5::write_attr(box, "boundary", std::vector<std::string>{"periodic", "none"});
+  h5::write_dataset(box, "edges", std::vector<double>{L, 0.0});  // y is open: its edge is unused
+  set_unit(box, "edges", kUnitLength);
+}
+
+// Frames hold only moving disks; a viewer also needs the glued ones, which
+// never move, so they are stored once (H5MD's time-independent elements).
+void write_base_group(hid_t particles, const Scene& sc) {
+  h5::Handle base = h5::create_group(particles, "base");
+  write_box(base, sc.L());
+  const RoughBase b = sc.base();
+  std::vector<double> xy;
+  for (int k = 0; k < b.n_s; ++k) {
+    xy.push_back(k * b.spacing());
+    xy.push_back(0.0);
+  }
+  h5::write_dataset(base, "position", xy, {static_cast<hsize_t>(b.n_s), 2});
+  h5::write_dataset(base, "radius", std::vector<double>(static_cast<std::size_t>(b.n_s), kRadius));
+  set_unit(base, "position", kUnitLength);
+  set_unit(base, "radius", kUnitLength);
 }
 
 constexpr std::size_t kPendingLimit = 64u << 20;  // bytes of snapshots held before an early flush
@@ -64,6 +119,7 @@ RunFileWriter::RunFileWriter(std::string path, Run& run, bool force)
     throw InputError("'" + partial_ + "' exists (a run in progress, or a killed one: granflow run --resume " + path_ +
                      "); remove it or pass --force");
   fs::remove(checkpoint_path(path_));  // a stale checkpoint must never be resumed into this new run
+  images_ = ImageCounter(run.state().x, run.scene().flux_plane());
   // Laid out under another name and renamed: a .partial is never half a header.
   create_layout(partial_ + ".new");
   fs::rename(partial_ + ".new", partial_);
@@ -72,6 +128,11 @@ RunFileWriter::RunFileWriter(std::string path, Run& run, bool force)
 RunFileWriter::RunFileWriter(std::string path, Run& run, const CheckpointInfo& from)
     : path_(std::move(path)), partial_(partial_path(path_)), run_(run) {
   const std::string fresh = partial_ + ".resume";
+  {
+    State start;  // the image counts start from the scene's own initial condition
+    place_initial(run.scene(), start);
+    images_ = ImageCounter(start.x, run.scene().flux_plane());
+  }
   create_layout(fresh);
   // Snapshot frames up to the checkpoint, from the killed run's file, a block at a time.
   if (from.frames > 0) {
@@ -83,19 +144,28 @@ RunFileWriter::RunFileWriter(std::string path, Run& run, const CheckpointInfo& f
         throw InputError("'" + partial_ + "' holds fewer snapshots than its checkpoint counts; cannot resume");
     }
     h5::Handle out = h5::open_file_rw(fresh);
-    std::vector<std::string> groups{"position", "velocity"};
-    if (run.state().has_spin()) groups.emplace_back("angular_velocity");
-    for (const auto& name : groups) {
+    std::vector<std::pair<std::string, hid_t>> groups{
+        {"position", H5T_NATIVE_DOUBLE}, {"image", H5T_NATIVE_INT32}, {"velocity", H5T_NATIVE_DOUBLE}};
+    if (run.state().has_spin()) {
+      groups.emplace_back("angle", H5T_NATIVE_DOUBLE);
+      groups.emplace_back("angular_velocity", H5T_NATIVE_DOUBLE);
+    }
+    for (const auto& [name, type] : groups) {
+      if (!h5::exists(old, "particles/all/" + name))
+        throw InputError("'" + partial_ + "' has no particles/all/" + name +
+                         " (written by a granflow before run-file format 1.1): resume it with that granflow, or start it again");
       h5::Handle src = h5::open_group(old, "particles/all/" + name);
       h5::Handle dst = h5::open_group(out, "particles/all/" + name);
       const auto steps = h5::read_ints(src, "step");
       const auto times = h5::read_doubles(src, "time");
+      if (steps.size() < k || times.size() < k)
+        throw InputError("'" + partial_ + "' holds fewer " + name + " frames than its checkpoint counts; cannot resume");
       h5::Appendable(dst, "step", H5T_NATIVE_INT64).append(steps.data(), k);
       h5::Appendable(dst, "time", H5T_NATIVE_DOUBLE).append(times.data(), k);
-      h5::Appendable value(dst, "value", H5T_NATIVE_DOUBLE);
+      h5::Appendable value(dst, "value", type);
       for (hsize_t first = 0; first < k; first += 256) {
         const hsize_t count = std::min<hsize_t>(256, k - first);
-        const auto v = h5::read_double_rows(src, "value", first, count);
+        const auto v = h5::read_rows(src, "value", type, first, count);
         value.append(v.data(), count);
       }
     }
@@ -112,6 +182,7 @@ void RunFileWriter::create_layout(const std::string& file) {
 
   // Root: provenance, units, every scene key.
   h5::write_attr(f, "format_version", std::int64_t{kRunFileFormat});
+  h5::write_attr(f, "format_minor", std::int64_t{kRunFileMinor});
   h5::write_attr(f, "granflow_version", std::string(kVersion));
   h5::write_attr(f, "git_commit", std::string(kGitCommit));
   h5::write_attr(f, "units", std::string(kUnitsNote));
@@ -137,13 +208,17 @@ void RunFileWriter::create_layout(const std::string& file) {
   {
     h5::Handle particles = h5::create_group(f, "particles");
     h5::Handle all = h5::create_group(particles, "all");
-    h5::Handle box = h5::create_group(all, "box");
-    h5::write_attr(box, "dimension", std::int64_t{2});
-    h5::write_attr(box, "boundary", std::vector<std::string>{"periodic", "none"});
-    h5::write_dataset(box, "edges", std::vector<double>{sc.L(), 0.0});  // y is open: its edge is unused
-    position_group(all, "position", n, 2);
-    position_group(all, "velocity", n, 2);
-    if (run_.state().has_spin()) position_group(all, "angular_velocity", n, 1);
+    write_box(all, sc.L());
+    time_series_group(all, "position", n, 2, H5T_NATIVE_DOUBLE, kUnitLength);
+    time_series_group(all, "image", n, 2, H5T_NATIVE_INT32, nullptr);
+    time_series_group(all, "velocity", n, 2, H5T_NATIVE_DOUBLE, kUnitVelocity);
+    if (run_.state().has_spin()) {
+      time_series_group(all, "angle", n, 1, H5T_NATIVE_DOUBLE, kUnitAngle);
+      time_series_group(all, "angular_velocity", n, 1, H5T_NATIVE_DOUBLE, kUnitAngularVelocity);
+    }
+    h5::write_dataset(all, "radius", std::vector<double>(n, kRadius));
+    set_unit(all, "radius", kUnitLength);
+    if (sc.effects.base) write_base_group(particles, sc);
   }
   {
     h5::Handle obs = h5::create_group(f, "observables");
@@ -151,11 +226,15 @@ void RunFileWriter::create_layout(const std::string& file) {
     h5::Appendable(e, "step", H5T_NATIVE_INT64, {}, kChunk);
     h5::Appendable(e, "time", H5T_NATIVE_DOUBLE, {}, kChunk);
     h5::Appendable(e, "value", H5T_NATIVE_DOUBLE, {}, kChunk);
+    set_unit(e, "time", kUnitTime);
+    set_unit(e, "value", kUnitEnergy);
     h5::Handle t = h5::create_group(obs, "E_tracked");
     h5::write_attr(t, "particles", sc.track);
     h5::Appendable(t, "step", H5T_NATIVE_INT64, {}, kChunk);
     h5::Appendable(t, "time", H5T_NATIVE_DOUBLE, {}, kChunk);
     h5::Appendable(t, "value", H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(sc.track.size())}, kChunk);
+    set_unit(t, "time", kUnitTime);
+    set_unit(t, "value", kUnitEnergy);
   }
   {
     h5::Handle c = h5::create_group(f, "crossings");
@@ -165,6 +244,7 @@ void RunFileWriter::create_layout(const std::string& file) {
     h5::Appendable(c, "time", H5T_NATIVE_DOUBLE, {}, kChunk);
     h5::Appendable(c, "particle", H5T_NATIVE_INT32, {}, kChunk);
     h5::Appendable(c, "direction", H5T_NATIVE_INT8, {}, kChunk);
+    set_unit(c, "time", kUnitTime);
   }
 }
 
@@ -180,17 +260,25 @@ RunFileWriter::~RunFileWriter() {
 
 void RunFileWriter::snapshot(const State& s, double time) {
   const std::size_t n = s.size();
+  images_.update(run_.crossings());
   pending_step_.push_back(s.step);
   pending_time_.push_back(time);
   for (std::size_t i = 0; i < n; ++i) {
     pending_position_.push_back(s.x[i]);
     pending_position_.push_back(s.y[i]);
+    pending_image_.push_back(images_.image(i, s.x[i]));
+    pending_image_.push_back(0);  // y is not periodic
     pending_velocity_.push_back(s.vx[i]);
     pending_velocity_.push_back(s.vy[i]);
   }
-  if (s.has_spin()) pending_omega_.insert(pending_omega_.end(), s.omega.begin(), s.omega.end());
+  if (s.has_spin()) {
+    pending_angle_.insert(pending_angle_.end(), s.phi.begin(), s.phi.end());
+    pending_omega_.insert(pending_omega_.end(), s.omega.begin(), s.omega.end());
+  }
   ++frames_;
-  const std::size_t bytes = 8 * (pending_position_.size() + pending_velocity_.size() + pending_omega_.size());
+  const std::size_t bytes = 8 * (pending_position_.size() + pending_velocity_.size() + pending_omega_.size() +
+                                 pending_angle_.size()) +
+                            4 * pending_image_.size();
   if (bytes > kPendingLimit) flush(partial_);
 }
 
@@ -223,19 +311,25 @@ void RunFileWriter::flush(const std::string& file) {
   }
   if (!pending_step_.empty()) {
     const hsize_t m = pending_step_.size();
-    auto append = [&](const char* group, const std::vector<double>& values) {
+    auto append = [&](const char* group, hid_t type, const void* values) {
       h5::Handle g = h5::open_group(f, std::string("particles/all/") + group);
       h5::Appendable(g, "step", H5T_NATIVE_INT64).append(pending_step_.data(), m);
       h5::Appendable(g, "time", H5T_NATIVE_DOUBLE).append(pending_time_.data(), m);
-      h5::Appendable(g, "value", H5T_NATIVE_DOUBLE).append(values.data(), m);
+      h5::Appendable(g, "value", type).append(values, m);
     };
-    append("position", pending_position_);
-    append("velocity", pending_velocity_);
-    if (run_.state().has_spin()) append("angular_velocity", pending_omega_);
+    append("position", H5T_NATIVE_DOUBLE, pending_position_.data());
+    append("image", H5T_NATIVE_INT32, pending_image_.data());
+    append("velocity", H5T_NATIVE_DOUBLE, pending_velocity_.data());
+    if (run_.state().has_spin()) {
+      append("angle", H5T_NATIVE_DOUBLE, pending_angle_.data());
+      append("angular_velocity", H5T_NATIVE_DOUBLE, pending_omega_.data());
+    }
     pending_step_.clear();
     pending_time_.clear();
     pending_position_.clear();
+    pending_image_.clear();
     pending_velocity_.clear();
+    pending_angle_.clear();
     pending_omega_.clear();
   }
   if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error("cannot flush '" + file + "'");
@@ -260,9 +354,17 @@ void RunFileWriter::finish(double wall_seconds) {
     h5::write_dataset(g, "y", s.y);
     h5::write_dataset(g, "vx", s.vx);
     h5::write_dataset(g, "vy", s.vy);
+    images_.update(run_.crossings());
+    std::vector<std::int32_t> image(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) image[i] = images_.image(i, s.x[i]);
+    write_int32_dataset(g, "image_x", image);
+    for (const char* name : {"x", "y"}) set_unit(g, name, kUnitLength);
+    for (const char* name : {"vx", "vy"}) set_unit(g, name, kUnitVelocity);
     if (s.has_spin()) {
       h5::write_dataset(g, "phi", s.phi);
       h5::write_dataset(g, "omega", s.omega);
+      set_unit(g, "phi", kUnitAngle);
+      set_unit(g, "omega", kUnitAngularVelocity);
     }
   }
   const RunEnd end = run_.end();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "libsim/io/h5.hpp"
+#include "libsim/observe/images.hpp"
 #include "libsim/run/run.hpp"
 
 namespace granflow::sim {
@@ -52,7 +53,9 @@ class RunFileWriter final : public RunSink {
   std::int64_t frames_ = 0;  // frames written to the file plus those pending
   // Snapshots not yet in the file.
   std::vector<std::int64_t> pending_step_;
-  std::vector<double> pending_time_, pending_position_, pending_velocity_, pending_omega_;
+  std::vector<double> pending_time_, pending_position_, pending_velocity_, pending_omega_, pending_angle_;
+  std::vector<std::int32_t> pending_image_;
+  ImageCounter images_;
   bool finished_ = false;
 };
 
