@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -13,8 +14,10 @@
 #include "libanalysis/report/analyze.hpp"
 #include "libanalysis/report/json.hpp"
 #include "libanalysis/report/plots.hpp"
+#include "libanalysis/report/read_dump.hpp"
 #include "libanalysis/report/read_run.hpp"
 #include "libanalysis/report/text.hpp"
+#include "libsim/io/lammps_dump.hpp"
 #include "libsim/io/probe.hpp"
 
 namespace po = boost::program_options;
@@ -24,13 +27,17 @@ namespace granflow::cli {
 int cmd_analyze(const std::vector<std::string>& args) {
   namespace rep = analysis::report;
   po::options_description opts(
-      "granflow analyze RUN.h5 [RUN.h5 ...] [options]\n\n"
+      "granflow analyze RUN.h5|DUMP [RUN.h5|DUMP ...] [options]\n\n"
       "Per run: scene, state of the flow, clustering (red-noise test of the flux\n"
       "spectrum), its onset, T and v_c = L/T, cluster l and h, cluster speed,\n"
-      "energy plateaus. With several runs also the survival of uniform flow.\n\nOptions");
+      "energy plateaus. With several runs also the survival of uniform flow.\n"
+      "DUMP: a LAMMPS text dump (dump custom with id x y vx vy, and type, omegaz, ix,\n"
+      "mass, radius when present), in units d = m = g = 1; mean E and the crossings of\n"
+      "x = L/2 are derived from its frames.\n\nOptions");
   std::vector<std::string> runs;
   std::string plots;
   rep::AnalyzeOptions ao;
+  rep::DumpReading dump;
   opts.add_options()("help,h", "this help")("json", "print JSON instead of text")(
       "plots", po::value(&plots)->value_name("DIR"), "write PNG and SVG figures (gnuplot) into DIR")(
       "force", "overwrite existing plot files in DIR")(
@@ -41,7 +48,10 @@ int cmd_analyze(const std::vector<std::string>& args) {
       "cluster-smoothing", po::value(&ao.cluster.density.smoothing)->default_value(ao.cluster.density.smoothing),
       "sd of the Gaussian smoothing of the density along x (d)")(
       "cluster-threshold", po::value(&ao.cluster.threshold_factor)->default_value(ao.cluster.threshold_factor),
-      "a cluster is where the smoothed density exceeds this times n/L");
+      "a cluster is where the smoothed density exceeds this times n/L")(
+      "base-type", po::value(&dump.base_type)->value_name("T"), "LAMMPS dump: atoms of type T are the rough base (default: none)")(
+      "dt", po::value(&dump.dt)->value_name("DT"), "LAMMPS dump without ITEM: TIME: the time per timestep")(
+      "sin-theta", po::value(&dump.sin_theta)->value_name("S"), "LAMMPS dump: the slope's sin theta, for the report");
   po::options_description hidden;
   hidden.add_options()("run", po::value(&runs)->composing());
   po::positional_options_description pos;
@@ -65,8 +75,21 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (vm.count("force") && plots.empty()) throw sim::InputError("--force only applies with --plots DIR");
   const bool json = vm.count("json") > 0;
 
+  if (vm.count("dt") && !(dump.dt > 0.0 && std::isfinite(dump.dt))) throw sim::InputError("--dt must be a positive time");
+  if (vm.count("base-type") && dump.base_type <= 0) throw sim::InputError("--base-type must be a LAMMPS atom type (>= 1)");
+
   std::vector<rep::RunInput> inputs;
   for (const auto& r : runs) {
+    std::string head(64, '\0');
+    {
+      std::ifstream in(r, std::ios::binary);
+      in.read(head.data(), static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<std::size_t>(in.gcount()));
+    }
+    if (sim::looks_like_lammps_dump(head)) {  // plain text, no HDF5: no child needed
+      inputs.push_back(rep::read_lammps_run(r, dump));
+      continue;
+    }
     // First in a child (sim::probe_read), with the first and last snapshot
     // frames, which are otherwise loaded on demand.
     sim::probe_read(r, [&] {

@@ -15,6 +15,7 @@ add_library(granflow_sim
   study/accuracy.cpp
   io/h5.cpp
   io/h5_rows.cpp
+  io/lammps_dump.cpp
   io/xdmf.cpp
   io/lammps_dump_writer.cpp
   io/extxyz.cpp

@@ -2,7 +2,7 @@
 # Fuzzing (docs/reliability.md): builds the libFuzzer targets of tests/fuzz
 # with clang (ASan + UBSan + libFuzzer) in build-fuzz/, then runs each for
 # SECONDS (default 60), one after the other, on its seed corpus.
-#   bash scripts/fuzz.sh [SECONDS] [TARGET ...]     targets: scene run_file
+#   bash scripts/fuzz.sh [SECONDS] [TARGET ...]     targets: scene run_file lammps_dump
 # New coverage-increasing inputs go to build-fuzz/new/TARGET (scratch; the seed
 # corpus in tests/fuzz/corpus/ is never written), crashes, timeouts and leaks to
 # tests/fuzz/findings/TARGET-*. Exit status 1 if any target found something.
@@ -13,7 +13,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 SECONDS_EACH="${1:-60}"
 shift || true
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(scene run_file)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(scene run_file lammps_dump)
 BUILD="${FUZZ_BUILD_DIR:-$ROOT/build-fuzz}"
 JOBS="${FUZZ_JOBS:-2}"
 
@@ -54,6 +54,11 @@ mkdir -p "$BUILD/dict"
     printf '"%s"\n' "$w"
   done
 } >"$BUILD/dict/run_file.dict"
+# The LAMMPS dump's item lines and the columns granflow analyze reads.
+for w in "ITEM: TIMESTEP" "ITEM: TIME" "ITEM: UNITS" "ITEM: NUMBER OF ATOMS" "ITEM: BOX BOUNDS" "ITEM: ATOMS" \
+  pp ff mm xy xz yz id type x y z vx vy omegaz ix radius mass; do
+  printf '"%s"\n' "$w"
+done >"$BUILD/dict/lammps_dump.dict"
 
 # HDF5's own over-reads in its memcpy calls only (tests/fuzz/asan.supp).
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:abort_on_error=1:detect_leaks=1:allocator_may_return_null=1:suppressions=$ROOT/tests/fuzz/asan.supp}"

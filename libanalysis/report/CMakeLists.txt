@@ -4,6 +4,7 @@
 # works on RunInput (plain arrays), and granflow_analysis stays engine-free.
 add_library(granflow_report STATIC
   read_run.cpp
+  read_dump.cpp
   analyze.cpp
   text.cpp
   json.cpp

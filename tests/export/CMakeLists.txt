@@ -4,6 +4,10 @@
 # installed makes its test skip (exit 77), never pass.
 add_executable(test_export test_export.cpp)
 target_link_libraries(test_export PRIVATE granflow::sim GTest::gtest_main)
+if(TARGET granflow_report)  # granflow analyze reading LAMMPS dumps
+  target_sources(test_export PRIVATE test_lammps_dump.cpp)
+  target_link_libraries(test_export PRIVATE granflow::report)
+endif()
 target_include_directories(test_export PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim)
 target_compile_definitions(test_export PRIVATE GRANFLOW_BIN="$<TARGET_FILE:granflow>"
   GRANFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -27,3 +31,10 @@ foreach(check IN ITEMS "paraview;xdmf;pvpython" "ase;extxyz;${GRANFLOW_DEBIAN_PY
             $<TARGET_FILE:export_expected_frames> ${format} ${program})
   set_tests_properties(export.reader.${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endforeach()
+
+# A run of Debian's LAMMPS (datasets/lammps/slope_dump.in, 2 s) analysed by
+# granflow analyze from its dump: n, L and the last mean E against LAMMPS's own.
+add_test(NAME export.reader.lammps_run_analyzed
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_lammps_run.sh $<TARGET_FILE:granflow>
+          ${PROJECT_SOURCE_DIR}/datasets/lammps/slope_dump.in)
+set_tests_properties(export.reader.lammps_run_analyzed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

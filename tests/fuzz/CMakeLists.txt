@@ -4,7 +4,7 @@
 #    fuzz.replay.<target>; no libFuzzer needed;
 #  - GRANFLOW_FUZZ=ON with clang (scripts/fuzz.sh, build-fuzz/): fuzz_<target>,
 #    the libFuzzer binaries.
-set(GRANFLOW_FUZZ_TARGETS scene run_file)
+set(GRANFLOW_FUZZ_TARGETS scene run_file lammps_dump)
 foreach(target IN LISTS GRANFLOW_FUZZ_TARGETS)
   if(GRANFLOW_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
