@@ -13,8 +13,9 @@ PACKAGES=(g++ cmake make pkg-config git
   gnuplot-nox
   libopenmpi-dev openmpi-bin
   # The programs the exports are tested with (tests/export): ParaView's
-  # pvpython, ASE, LAMMPS. About 1.1 GB installed, 195 MB to download.
-  paraview python3-paraview python3-ase lammps)
+  # pvpython, ASE, LAMMPS, and Pillow for the pictures. About 1.1 GB
+  # installed, 195 MB to download.
+  paraview python3-paraview python3-ase lammps python3-pil)
 PACKAGES+=("${GRANFLOW_EXTRA_PACKAGES[@]:-}")
 
 source "$ROOT/scripts/install_missing.sh"

@@ -38,3 +38,8 @@ add_test(NAME export.reader.lammps_run_analyzed
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_lammps_run.sh $<TARGET_FILE:granflow>
           ${PROJECT_SOURCE_DIR}/datasets/lammps/slope_dump.in)
 set_tests_properties(export.reader.lammps_run_analyzed PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# granflow snapshot and movie: the PNG, SVG and GIF decoded by Pillow.
+add_test(NAME export.pictures
+  COMMAND bash -c "command -v gnuplot >/dev/null && ${GRANFLOW_DEBIAN_PYTHON} -c 'import PIL' 2>/dev/null || { echo 'gnuplot or python3-pil missing (scripts/setup.sh installs them): not checked'; exit 77; }; w=$(mktemp -d) && ${GRANFLOW_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_pictures.py $<TARGET_FILE:granflow> $w; s=$?; rm -rf $w; exit $s")
+set_tests_properties(export.pictures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -265,3 +265,30 @@ TEST(Export, XdmfNamesTheRunFileRelativeToItself) {
   EXPECT_NE(x.find(">../a.h5:/particles/all/position/value<"), std::string::npos);
   EXPECT_EQ(x.find(dir), std::string::npos);
 }
+
+TEST(Pictures, BadRequestsAreRefusedBeforeAnyWork) {
+  const std::string dir = test::temp_dir("pictures-bad");
+  const std::string run = run_to(dir, "a", "--set output.snapshot_every=5");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"snapshot " + run + " --t 5 -o " + dir + "/a.jpg", "-o " + dir + "/a.jpg: the picture must end in .png or .svg"},
+      {"snapshot " + run + " -o " + dir + "/a.png", "missing --t T (the time to draw)"},
+      {"snapshot " + run + " --t 5 -o " + dir + "/none/a.png", "the folder '" + dir + "/none' does not exist"},
+      {"movie " + run + " -o " + dir + "/a.mp4", "mp4 is not written yet; make a .gif"},
+      {"movie " + run + " -o " + dir + "/a.gif --from 40 --to 50",
+       "no snapshot frame between t = 40 and 50 (the run's frames span t = 0 .. 30)"},
+      {"movie " + run + " -o " + dir + "/a.gif --fps 0", "--fps must be in (0, 100]"},
+      {"movie " + run + " -o " + dir + "/a.gif --from 20 --to 10", "--from must not be after --to"},
+  };
+  for (const auto& [args, message] : cases) {
+    const auto r = test::granflow(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << args << "\n" << r.output;
+  }
+  std::ofstream(dir + "/keep.png") << "mine";
+  const auto r = test::granflow("snapshot " + run + " --t 5 -o " + dir + "/keep.png");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(slurp(dir + "/keep.png"), "mine");
+  EXPECT_EQ(test::granflow("snapshot " + run + " --t 5 --force -o " + dir + "/keep.png").code, 0);
+  EXPECT_EQ(slurp(dir + "/keep.png").substr(1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(dir + "/keep.png.tmp"));
+}
