@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "libsim/io/h5.hpp"
+#include "libsim/observe/images.hpp"
 #include "libsim/run/run.hpp"
 
 namespace granflow::sim {
@@ -53,7 +54,9 @@ class RunFileWriter final : public RunSink {
   std::int64_t frames_ = 0;  // frames written to the file plus those pending
   // Snapshots not yet in the file.
   std::vector<std::int64_t> pending_step_;
-  std::vector<double> pending_time_, pending_position_, pending_velocity_, pending_omega_;
+  std::vector<double> pending_time_, pending_position_, pending_velocity_, pending_omega_, pending_angle_;
+  std::vector<std::int32_t> pending_image_;
+  ImageCounter images_;
   bool finished_ = false;
 };
 
@@ -104,11 +107,12 @@ RunData read_run_file(const std::string& path);
 // reads in a child first). `take` sees each block; steps and times hold the
 // group's first `frames` entries.
 struct SnapshotBlock {
-  std::string group;  // position | velocity | angular_velocity
+  std::string group;  // position | image | velocity | angle | angular_velocity
+  hid_t type;         // of the values: H5T_NATIVE_DOUBLE, or H5T_NATIVE_INT32 for image
   std::vector<std::int64_t> steps;
   std::vector<double> times;
   hsize_t first = 0, count = 0;
-  std::vector<double> values;  // frames [first, first + count)
+  std::vector<unsigned char> values;  // frames [first, first + count), raw values of `type`
 };
 void read_snapshot_frames(const std::string& path, const Scene& sc, std::int64_t frames,
                           const std::function<void(const SnapshotBlock&)>& take);
