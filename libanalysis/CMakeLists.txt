@@ -3,6 +3,7 @@ add_library(granflow_analysis
   common/rng.cpp
   flux/flux.cpp
   flux/flux_spectrum.cpp
+  flux/crossing_spectrum.cpp
   spectra/fft.cpp
   spectra/detrend.cpp
   spectra/window.cpp
@@ -16,7 +17,11 @@ add_library(granflow_analysis
   lifetimes/exponential.cpp
   clusters/density.cpp
   clusters/cluster.cpp
+  clusters/spacetime.cpp
+  clusters/tracking.cpp
   fits/power_law.cpp
+  classify/flow_class.cpp
+  classify/flow_analysis.cpp
   energy/restitution.cpp
   energy/series_stats.cpp
 )

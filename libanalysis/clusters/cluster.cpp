@@ -13,13 +13,26 @@
 
 namespace granflow::analysis {
 
-Cluster find_cluster(std::span<const double> x, std::span<const double> y, double L, const ClusterOptions& o) {
+namespace {
+
+struct Run {
+  std::size_t first = 0, bins = 0, particles = 0;
+};
+
+struct Scan {
+  DensityProfile profile;
+  std::vector<std::size_t> count;
+  std::vector<Run> runs;  ///< every connected periodic run above threshold
+};
+
+Scan scan_runs(std::span<const double> x, std::span<const double> y, double L, const ClusterOptions& o) {
   if (x.size() != y.size()) throw std::invalid_argument("find_cluster: x and y differ in length");
   if (!(o.height_quantile >= 0.0 && o.height_quantile <= 1.0))
     throw std::invalid_argument("find_cluster: height_quantile must be in [0, 1]");
-  Cluster c;
-  if (x.empty()) return c;
-  const DensityProfile p = coarse_density(x, L, o.density);
+  Scan sc;
+  if (x.empty()) return sc;
+  sc.profile = coarse_density(x, L, o.density);
+  const DensityProfile& p = sc.profile;
   const std::size_t nb = p.bins();
   const double thr = o.threshold_factor * p.mean;
   std::vector<char> above(nb);
@@ -31,57 +44,61 @@ Cluster find_cluster(std::span<const double> x, std::span<const double> y, doubl
       start = (k + 1) % nb;
       break;
     }
-  if (start == nb) return c;  // everything above threshold: no localised cluster
-
-  std::vector<std::size_t> count(nb, 0);
-  for (double xi : x) ++count[density_bin(xi, L, nb)];
-  std::size_t best_first = 0, best_bins = 0, best_particles = 0;
+  if (start == nb) return sc;  // everything above threshold: no localised cluster
+  sc.count.assign(nb, 0);
+  for (double xi : x) ++sc.count[density_bin(xi, L, nb)];
   for (std::size_t i = 0; i < nb;) {
     const std::size_t k = (start + i) % nb;
     if (!above[k]) {
       ++i;
       continue;
     }
-    std::size_t len = 0, parts = 0;
+    Run r;
+    r.first = k;
     while (i < nb && above[(start + i) % nb]) {
-      parts += count[(start + i) % nb];
-      ++len;
+      r.particles += sc.count[(start + i) % nb];
+      ++r.bins;
       ++i;
     }
-    if (len > best_bins || (len == best_bins && parts > best_particles)) {
-      best_first = k;
-      best_bins = len;
-      best_particles = parts;
-    }
+    sc.runs.push_back(r);
   }
-  if (best_bins == 0) return c;
-  c.first_bin = best_first;
-  c.bins = best_bins;
-  c.particles = best_particles;
-  c.length = static_cast<double>(best_bins) * p.bin_width;
+  return sc;
+}
+
+// The tests (length, uniform-placement scan p) and the run's geometry.
+Cluster describe(const Scan& sc, const Run& run, std::span<const double> x, std::span<const double> y, double L,
+                 const ClusterOptions& o) {
+  Cluster c;
+  const DensityProfile& p = sc.profile;
+  const std::size_t nb = p.bins();
+  c.first_bin = run.first;
+  c.bins = run.bins;
+  c.particles = run.particles;
+  c.length = static_cast<double>(run.bins) * p.bin_width;
   const double expected = p.mean * c.length;
-  c.p_uniform = best_particles == 0 ? 1.0
-                                    : std::min(1.0, L / c.length * gsl_cdf_poisson_Q(static_cast<unsigned>(best_particles - 1), expected));
+  c.p_uniform = run.particles == 0
+                    ? 1.0
+                    : std::min(1.0, L / c.length * gsl_cdf_poisson_Q(static_cast<unsigned>(run.particles - 1), expected));
   if (c.length < o.min_length || c.p_uniform > o.max_false_alarm) return c;
   c.found = true;
 
-  std::size_t peak = best_first;
+  std::size_t peak = run.first;
   c.peak_density = 0.0;
   double run_mean = 0.0;
-  for (std::size_t i = 0; i < best_bins; ++i) {
-    const std::size_t k = (best_first + i) % nb;
+  for (std::size_t i = 0; i < run.bins; ++i) {
+    const std::size_t k = (run.first + i) % nb;
     run_mean += p.density[k];
     if (p.density[k] > c.peak_density) {
       c.peak_density = p.density[k];
       peak = k;
     }
   }
-  const double level = 0.5 * run_mean / static_cast<double>(best_bins);
+  const double level = 0.5 * run_mean / static_cast<double>(run.bins);
   std::size_t core = 1;  // the peak bin, then outwards both ways while >= level
   for (std::size_t k = (peak + 1) % nb; core < nb && p.density[k] >= level; k = (k + 1) % nb) ++core;
   for (std::size_t k = (peak + nb - 1) % nb; core < nb && p.density[k] >= level; k = (k + nb - 1) % nb) ++core;
   c.core_length = static_cast<double>(core) * p.bin_width;
-  auto inside = [&](std::size_t k) { return (k + nb - best_first) % nb < best_bins; };
+  auto inside = [&](std::size_t k) { return (k + nb - run.first) % nb < run.bins; };
   std::vector<double> heights;
   double sx = 0.0, cx = 0.0;
   const double phase = 2.0 * std::numbers::pi / L;
@@ -97,6 +114,28 @@ Cluster find_cluster(std::span<const double> x, std::span<const double> y, doubl
   if (centre < 0.0) centre += L;
   c.centre = centre;
   return c;
+}
+
+}  // namespace
+
+Cluster find_cluster(std::span<const double> x, std::span<const double> y, double L, const ClusterOptions& o) {
+  const Scan sc = scan_runs(x, y, L, o);
+  const Run* best = nullptr;
+  for (const Run& r : sc.runs)
+    if (!best || r.bins > best->bins || (r.bins == best->bins && r.particles > best->particles)) best = &r;
+  if (!best) return {};
+  return describe(sc, *best, x, y, L, o);
+}
+
+std::vector<Cluster> find_clusters(std::span<const double> x, std::span<const double> y, double L,
+                                   const ClusterOptions& o) {
+  const Scan sc = scan_runs(x, y, L, o);
+  std::vector<Cluster> out;
+  for (const Run& r : sc.runs) {
+    Cluster c = describe(sc, r, x, y, L, o);
+    if (c.found) out.push_back(c);
+  }
+  return out;
 }
 
 namespace {

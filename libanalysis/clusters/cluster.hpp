@@ -52,6 +52,12 @@ struct Cluster {
 [[nodiscard]] Cluster find_cluster(std::span<const double> x, std::span<const double> y, double L,
                                    const ClusterOptions& options = {});
 
+/// Every run above threshold that passes the same tests as find_cluster's
+/// (each with its own scan p-value), in order of position: a ring may carry
+/// several clusters at once.
+[[nodiscard]] std::vector<Cluster> find_clusters(std::span<const double> x, std::span<const double> y, double L,
+                                                 const ClusterOptions& options = {});
+
 struct ClusterSummary {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   std::size_t snapshots = 0;  ///< given

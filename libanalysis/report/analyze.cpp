@@ -273,6 +273,84 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
     }
   }
 
+  // The class of the density structure, from the crossings and the snapshots
+  // after the transient. It alone decides "clustered".
+  FlowClassSummary& fc = s.flow_class;
+  if (!(t_end > transient) || in.crossing_time.empty()) {
+    fc.missing = in.crossing_time.empty() ? "no crossings in the file" : "nothing after the transient";
+  } else {
+    try {
+      FlowAnalysisOptions fo = o.flow_class;
+      fo.cluster = o.cluster;
+      const auto n = static_cast<std::size_t>(std::max<std::int64_t>(in.n, 0));
+      ser.flow_class = analyse_flow({in.crossing_time, in.crossing_particle, in.crossing_direction}, transient, t_end, n,
+                                    in.L, in.snapshot_time, in.snapshot_positions, fo);
+      ser.have_flow_class = true;
+      const FlowAnalysis& a = ser.flow_class;
+      fc.available = true;
+      fc.verdict = to_string(a.classification.verdict);
+      fc.evidence = a.classification.evidence;
+      fc.t_begin = a.t_begin;
+      fc.t_end = a.t_end;
+      fc.mean_velocity = a.mean_velocity;
+      fc.crossing_available = a.crossing_available;
+      fc.crossing_missing = a.crossing_missing;
+      if (a.crossing_available) {
+        const CrossingSpectrum& cs = a.crossing;
+        fc.flux_line = cs.significant;
+        fc.events = cs.events;
+        fc.p = cs.p_value;
+        fc.alpha = cs.alpha;
+        fc.frequency = cs.frequency_refined;
+        fc.period = cs.period;
+        fc.ratio = cs.ratio;
+        fc.lap_frequency = cs.lap_frequency;
+        fc.fastest_lap_frequency = cs.fastest_lap_frequency;
+        fc.delta = cs.delta;
+        fc.f_max = cs.frequency[cs.band_last];
+      }
+      fc.lap_harmonic = a.classification.lap_harmonic;
+      fc.frames = a.frames;
+      fc.frame_dt = a.frame_dt;
+      fc.cadence = a.cadence;
+      fc.spacetime_available = a.spacetime_available;
+      fc.spacetime_missing = a.spacetime_missing;
+      if (a.spacetime_available) {
+        fc.modes = a.spacetime.modes;
+        fc.growth_begin = a.spacetime.growth_begin;
+        fc.growth_end = a.spacetime.growth_end;
+        if (a.spacetime.dominant < a.spacetime.modes.size()) {
+          const ModeSummary& m = a.spacetime.modes[a.spacetime.dominant];
+          fc.mode = m.m;
+          fc.mode_power = m.power;
+          fc.phase_speed = m.phase_speed;
+        }
+      }
+      fc.tracks_available = a.tracks_available;
+      fc.tracks_missing = a.tracks_missing;
+      fc.presence = a.presence;
+      fc.cluster_speed = a.cluster_speed;
+      fc.member_velocity = a.member_velocity;
+      fc.typical_clusters = a.typical_clusters;
+      fc.max_clusters = a.tracks.max_count;
+      fc.clusters = a.tracks.clusters;
+      for (TrackedCluster& c : fc.clusters) {
+        c.time.clear();
+        c.centre.clear();
+      }
+      fc.flux_over_cluster = a.classification.flux_over_cluster;
+      fc.flux_matches_clusters = a.classification.flux_matches_clusters;
+      fc.body_speed = a.classification.body_speed;
+    } catch (const std::invalid_argument& e) {
+      // A damaged frame is the reader's (InputError, not invalid_argument) and propagates.
+      fc.missing = std::string("class analysis failed: ") + e.what();
+    }
+  }
+  if (cv.available) cv.clustered = fc.available && fc.verdict == "cluster";
+  // No onset after the reference window while clustered: the cluster was
+  // there before it (by the class verdict, not the binned flux line alone).
+  if (on.available) on.before_reference = on.censored && cv.available && cv.clustered;
+
   // Cluster speed from the centre's motion, against v_c = L / T.
   SpeedSummary& sp = s.speed;
   sp.tolerance = o.speed_tolerance;

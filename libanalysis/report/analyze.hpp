@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "libanalysis/classify/flow_analysis.hpp"
 #include "libanalysis/clusters/cluster.hpp"
 #include "libanalysis/energy/series_stats.hpp"
 #include "libanalysis/flux/flux.hpp"
@@ -46,6 +47,10 @@ struct AnalyzeOptions {
   /// The zoomed space-time panel covers the last zoom_periods T (at least
   /// 20, at most 150 frames; the last 100 frames when there is no T).
   double zoom_periods = 2.0;
+  /// The class verdict (cluster, density wave, lapping, noise) from the
+  /// crossings and snapshots after the transient; its cluster options are
+  /// replaced by `cluster` above so --cluster-smoothing / --cluster-threshold act on both.
+  FlowAnalysisOptions flow_class{};
 };
 
 /// A part of the summary that may be missing (no snapshots, series too short).
@@ -78,7 +83,9 @@ struct FluxSummary : Part {
 };
 
 struct ClusteringVerdict : Part {
-  bool clustered = false;  ///< flux_line || geometric (analysis::clustered_verdict)
+  /// The run is clustered: the class verdict (flow_class) is "cluster". The
+  /// two older detectors stay below, each with its own meaning.
+  bool clustered = false;
   bool flux_line = false;  ///< the flux after the transient has a line above red noise
   bool geometric = false;  ///< onset located and a cluster in >= half the snapshots after it
   double p_red = nan, p_red_chi_square = nan, p_white = nan, alpha = nan;
@@ -86,6 +93,40 @@ struct ClusteringVerdict : Part {
   double v_c = nan;     ///< L / T
   double t_begin = nan;
   std::size_t bins = 0;
+};
+
+/// The class of the density structure and its evidence (classify/).
+struct FlowClassSummary : Part {
+  std::string verdict = "undecided";  ///< cluster | density wave | lapping | noise | transient | undecided
+  std::vector<std::string> evidence;
+  double t_begin = nan, t_end = nan;
+  double mean_velocity = nan;  ///< <u> of the disks, from the net crossings
+  // Crossing spectrum (point process, no bins).
+  bool crossing_available = false;
+  std::string crossing_missing;
+  bool flux_line = false;
+  std::size_t events = 0;
+  double p = nan, alpha = nan, frequency = nan, period = nan, ratio = nan;
+  double lap_frequency = nan, fastest_lap_frequency = nan, delta = nan, f_max = nan;
+  std::size_t lap_harmonic = 0;
+  // Snapshots.
+  std::size_t frames = 0;
+  double frame_dt = nan;
+  std::vector<std::string> cadence;  ///< what the snapshot spacing cannot resolve
+  bool spacetime_available = false;
+  std::string spacetime_missing;
+  std::size_t mode = 0;  ///< dominant resolved mode (0: none)
+  double mode_power = nan, phase_speed = nan;
+  std::vector<ModeSummary> modes;
+  double growth_begin = nan, growth_end = nan;
+  bool tracks_available = false;
+  std::string tracks_missing;
+  double presence = nan, cluster_speed = nan, member_velocity = nan;
+  std::size_t typical_clusters = 0, max_clusters = 0;
+  std::vector<TrackedCluster> clusters;  ///< every tracked one (the time series stay out of the text and JSON)
+  double flux_over_cluster = nan;
+  bool flux_matches_clusters = false;
+  double body_speed = nan;  ///< the speed the cluster test compared with its disks'
 };
 
 struct OnsetSummary : Part {
@@ -133,6 +174,7 @@ struct RunSummary {
   FlowState flow;
   FluxSummary flux;
   ClusteringVerdict clustering;
+  FlowClassSummary flow_class;
   OnsetSummary onset;
   ClusterGeometry cluster;
   SpeedSummary speed;
@@ -155,6 +197,8 @@ struct RunSeries {
   double density_bin_width = nan;
   // Cluster centre (unwrapped) where one was found after t_from.
   std::vector<double> centre_time, centre;
+  bool have_flow_class = false;
+  FlowAnalysis flow_class;  ///< crossing and space-time spectra for the figures
 };
 
 struct RunReport {

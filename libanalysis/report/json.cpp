@@ -156,6 +156,56 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.field("t_begin", c.t_begin).field("bins", c.bins);
   w.end_object();
 
+  const FlowClassSummary& fc = r.flow_class;
+  w.key("flow_class").begin_object();
+  part(w, fc);
+  w.field("verdict", fc.verdict).field("t_begin", fc.t_begin).field("t_end", fc.t_end);
+  w.field("mean_velocity", fc.mean_velocity);
+  w.key("evidence").begin_array();
+  for (const std::string& e : fc.evidence) w.value(e);
+  w.end_array();
+  w.key("crossing_spectrum").begin_object();
+  w.field("available", fc.crossing_available).field("missing", fc.crossing_missing);
+  w.field("line", fc.flux_line).field("events", fc.events).field("p", fc.p).field("alpha", fc.alpha);
+  w.field("frequency", fc.frequency).field("period", fc.period).field("ratio", fc.ratio);
+  w.field("lap_frequency", fc.lap_frequency).field("fastest_lap_frequency", fc.fastest_lap_frequency);
+  w.field("lap_harmonic", fc.lap_harmonic).field("bin", fc.delta).field("f_max", fc.f_max);
+  w.end_object();
+  w.field("frames", fc.frames).field("frame_dt", fc.frame_dt);
+  w.key("cadence").begin_array();
+  for (const std::string& e : fc.cadence) w.value(e);
+  w.end_array();
+  w.key("space_time").begin_object();
+  w.field("available", fc.spacetime_available).field("missing", fc.spacetime_missing);
+  w.field("mode", fc.mode).field("power", fc.mode_power).field("phase_speed", fc.phase_speed);
+  w.field("growth_begin", fc.growth_begin).field("growth_end", fc.growth_end);
+  w.key("modes").begin_array();
+  for (const ModeSummary& m : fc.modes) {
+    w.begin_object().field("m", m.m).field("k", m.k).field("power", m.power).field("resolved", m.resolved);
+    w.field("nyquist_speed", m.nyquist_speed).field("frequency", m.frequency).field("phase_speed", m.phase_speed);
+    w.field("line_fraction", m.line_fraction).field("sigma", m.growth_rate).field("sigma_error", m.growth_error);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  w.key("tracks").begin_object();
+  w.field("available", fc.tracks_available).field("missing", fc.tracks_missing);
+  w.field("presence", fc.presence).field("typical_clusters", fc.typical_clusters).field("max_clusters", fc.max_clusters);
+  w.field("cluster_speed", fc.cluster_speed).field("member_velocity", fc.member_velocity);
+  w.field("flux_over_cluster", fc.flux_over_cluster).field("flux_matches_clusters", fc.flux_matches_clusters);
+  w.field("body_speed", fc.body_speed);
+  w.key("clusters").begin_array();
+  for (const TrackedCluster& k : fc.clusters) {
+    w.begin_object().field("birth", k.birth).field("death", k.death).field("born_before", k.born_before);
+    w.field("alive_at_end", k.alive_at_end).field("speed", k.speed).field("speed_sd", k.speed_sd);
+    w.field("speed_low", k.speed_low).field("speed_high", k.speed_high).field("windows", k.windows);
+    w.field("laps", k.laps).field("length", k.mean_length).field("particles", k.mean_particles);
+    w.end_object();
+  }
+  w.end_array();
+  w.end_object();
+  w.end_object();
+
   const FluxSummary& fl = r.flux;
   w.key("flux").begin_object();
   part(w, fl);

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::array<const char*, 5> kRunFigures = {"mean_E", "flux", "E1", "spectrum", "spacetime"};
+const std::array<const char*, 8> kRunFigures = {"mean_E", "flux", "E1", "spectrum", "spacetime", "crossings", "kw", "sigma"};
 const std::array<const char*, 2> kFormats = {"png", "svg"};
 
 // A gnuplot single-quoted string: no escapes inside but '' for '.
@@ -326,6 +326,81 @@ std::vector<Figure> run_figures(const RunInput& in, const RunReport& rep, const 
     }
     body += "unset multiplot\n";
     figs.push_back({P + "_spacetime", body, zoom});
+  }
+
+  // The class figures: the crossing spectrum (no bins), the space-time
+  // spectrum of the density (m against signed f, with the line the disks'
+  // mean velocity would put a mode on) and sigma(k).
+  const FlowClassSummary& fc = s.flow_class;
+  if (!ser.have_flow_class || !ser.flow_class.crossing_available) {
+    result.skipped.push_back(P + "_crossings: " + (fc.missing.empty() ? fc.crossing_missing : fc.missing));
+  } else {
+    const CrossingSpectrum& cs = ser.flow_class.crossing;
+    std::string d = "# f  |sum exp(-2 pi i f t_j)|^2 / N  local background (? outside the band)\n";
+    const std::size_t top = std::min(cs.frequency.size(), cs.band_last + 1 + cs.band_first);
+    const std::size_t k = std::max<std::size_t>(1, (top + 49999) / 50000);
+    for (std::size_t i = 1; i < top; i += k) {
+      const bool in_band = i >= cs.band_first && i <= cs.band_last;
+      d += num(cs.frequency[i]) + " " + num(cs.power[i]) + " " + (in_band ? num(cs.background[i]) : std::string("?")) + "\n";
+    }
+    write_file(dir / (P + "_crossings.dat"), d);
+    std::string body = "reset\nset title " + gq(title_head + ": spectrum of the crossing times (" + fc.verdict + ")") +
+                       "\nset xlabel 'f'\nset ylabel 'periodogram / N'\nset logscale y\nset grid\nset key top right opaque box\n";
+    std::string plots = "plot " + gq(P + "_crossings.dat") + " using 1:2 with lines lw 1 lc rgb '#1f77b4' title 'crossing periodogram', " +
+                        gq(P + "_crossings.dat") + " using 1:3 with lines dt 2 lw 1.5 lc rgb 'gray30' title 'local background (median of neighbours)'";
+    if (std::isfinite(cs.lap_frequency) && cs.lap_frequency != 0.0) {
+      for (int j = 1; j <= 4; ++j) body += vline(j * std::fabs(cs.lap_frequency), "#2ca02c", "3");
+      plots += ", keyentry with lines dt 3 lw 1.5 lc rgb '#2ca02c' title 'j |<u>| / L (lap harmonics)'";
+    }
+    body += vline(cs.frequency_refined, "red");
+    plots += ", keyentry with lines dt 2 lw 1.5 lc rgb 'red' title " +
+             gq("tested line: T = " + short_num(cs.period) + ", p = " + num(cs.p_value, 3));
+    figs.push_back({P + "_crossings", body + plots + "\n"});
+  }
+  if (!ser.have_flow_class || !ser.flow_class.spacetime_available) {
+    const std::string why = fc.missing.empty() ? fc.spacetime_missing : fc.missing;
+    result.skipped.push_back(P + "_kw: " + why);
+    result.skipped.push_back(P + "_sigma: " + why);
+  } else {
+    const SpaceTime& stp = ser.flow_class.spacetime;
+    const std::size_t M = std::min<std::size_t>(stp.modes.size(), 32), F = stp.frequency.size();
+    const std::size_t merge = (F + 799) / 800;
+    std::string d = "# f  m  log10 power (max over merged ordinates)\n";
+    for (std::size_t m = 1; m <= M; ++m) {
+      for (std::size_t a = 0; a + merge <= F; a += merge) {
+        double mx = 0.0;
+        for (std::size_t j = a; j < a + merge; ++j) mx = std::max(mx, stp.power[(m - 1) * F + j]);
+        d += num(stp.frequency[a + merge / 2], 8) + " " + std::to_string(m) + " " + num(std::log10(std::max(mx, 1e-12)), 5) + "\n";
+      }
+      d += "\n";
+    }
+    write_file(dir / (P + "_kw.dat"), d);
+    const double u = fc.mean_velocity, L = s.scene.L;
+    std::string body = "reset\nset title " + gq(title_head + ": space-time spectrum of n(x, t)") +
+                       "\nset xlabel 'f (signed: > 0 travels down-slope)'\nset ylabel 'mode m (k = 2 pi m / L)'\n"
+                       "set cblabel 'log10 |N(m, f)|^2 / n'\nset yrange [0.5:" + num(static_cast<double>(M) + 0.5) + "]\n"
+                       "set key top left opaque box\nset palette defined (0 '#ffffff', 1 '#9ecae1', 2 '#3182bd', 3 '#08306b')\n";
+    std::string plots = "plot " + gq(P + "_kw.dat") + " using 1:2:3 with image notitle";
+    if (std::isfinite(u)) {
+      body += "disk(m) = m * " + num(u) + " / " + num(L) + "\n";
+      // Parametric: the line (f, m) = (m <u> / L, m) over the drawn modes.
+      plots = "set parametric\nset trange [0.5:" + num(static_cast<double>(M) + 0.5) + "]\n" +
+              "plot " + gq(P + "_kw.dat") + " using 1:2:3 with image notitle, disk(t), t with lines lw 1.5 dt 2 lc rgb 'red' title " +
+              gq("f = m <u> / L, <u> = " + short_num(u));
+    }
+    figs.push_back({P + "_kw", body + plots + "\n"});
+
+    std::string g = "# k  sigma  sigma_error  m  resolved\n";
+    for (const ModeSummary& m : stp.modes)
+      if (std::isfinite(m.growth_rate))
+        g += num(m.k) + " " + num(m.growth_rate) + " " + num(m.growth_error) + " " + std::to_string(m.m) + " " +
+             (m.resolved ? "1" : "0") + "\n";
+    write_file(dir / (P + "_sigma.dat"), g);
+    std::string gb = "reset\nset title " + gq(title_head + ": growth rate sigma(k) of |n_k|, t = " + short_num(stp.growth_begin) +
+                                              " .. " + short_num(stp.growth_end)) +
+                     "\nset xlabel 'k'\nset ylabel 'sigma'\nset logscale x\nset grid\nset key top right opaque box\n";
+    gb += "plot " + gq(P + "_sigma.dat") + " using 1:2:3 with yerrorbars pt 7 ps 0.5 lc rgb '#1f77b4' title 'sigma(k)', 0 with lines lc rgb 'gray50' notitle\n";
+    figs.push_back({P + "_sigma", gb});
   }
   return figs;
 }

@@ -4,9 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "libsim/core/errors.hpp"
+#include "libsim/io/h5.hpp"
 #include "libsim/io/run_file.hpp"
 
 namespace granflow::analysis::report {
@@ -73,9 +75,37 @@ RunInput read_run(const std::string& path) {
   r.snapshot_time = std::move(d.snapshot_time);
   if (!r.snapshot_time.empty()) r.t_reached = std::max(r.t_reached, r.snapshot_time.back());
   const std::size_t expect = 2 * static_cast<std::size_t>(r.n);
-  r.snapshot_positions = [path, expect](std::size_t frame) {
+  // Frames are read in blocks of 64 rows, one file open per block: analyze
+  // walks them in order, and an open per frame cost minutes on 20000 frames.
+  // A block that fails to read falls back to the frame alone, so a damaged
+  // frame is reported by its own number.
+  struct Block {
+    std::size_t first = 0, count = 0;
+    std::vector<double> rows;
+  };
+  auto block = std::make_shared<Block>();
+  const std::size_t frames = r.snapshot_time.size();
+  r.snapshot_positions = [path, expect, block, frames](std::size_t frame) {
     std::vector<double> xy;
-    try {
+    if (!(frame >= block->first && frame < block->first + block->count) && frame < frames && expect > 0) {
+      const std::size_t count = std::min<std::size_t>(64, frames - frame);
+      try {
+        sim::h5::Handle f = sim::h5::open_file(path);
+        sim::h5::Handle g = sim::h5::open_group(f, "particles/all/position");
+        std::vector<double> rows = sim::h5::read_double_rows(g, "value", frame, count);
+        if (rows.size() == count * expect) {
+          block->rows = std::move(rows);
+          block->first = frame;
+          block->count = count;
+        }
+      } catch (const std::exception&) {
+        block->count = 0;  // read the frame alone below, for its own message
+      }
+    }
+    if (frame >= block->first && frame < block->first + block->count) {
+      const auto at = block->rows.begin() + static_cast<std::ptrdiff_t>((frame - block->first) * expect);
+      xy.assign(at, at + static_cast<std::ptrdiff_t>(expect));
+    } else try {
       xy = sim::read_snapshot_positions(path, frame);
     } catch (const sim::InputError& e) {
       const std::string what = e.what();

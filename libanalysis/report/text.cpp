@@ -55,11 +55,41 @@ std::string format_run(const RunSummary& r) {
                                       ? "a cluster in " + std::to_string(r.cluster.found) + " of " +
                                             std::to_string(r.cluster.snapshots) + " snapshots after the onset; "
                                       : "";
-  line(out, "clustered", c.available ? std::string(c.clustered ? "yes" : "no") + ": " + by_geometry + "red-noise p = " +
+  const FlowClassSummary& fc = r.flow_class;
+  line(out, "clustered", c.available ? std::string(c.clustered ? "yes" : "no") + ": class " +
+                                           (fc.available ? fc.verdict : std::string("not decided")) +
+                                           "; the 10-unit flux bins: " + by_geometry + "red-noise p = " +
                                            g(c.p_red, 3) + (c.flux_line ? " <= " : " > ") + "alpha = " + g(c.alpha) +
                                            " (flux from t = " + g(c.t_begin, 6) + ", " + std::to_string(c.bins) +
                                            " bins; white-noise p = " + g(c.p_white, 3) + ")"
                                      : missing(c));
+  if (!fc.available) {
+    line(out, "class", missing(fc));
+  } else {
+    line(out, "class", fc.verdict + " (t = " + g(fc.t_begin, 6) + " .. " + g(fc.t_end, 6) + ")");
+    for (const std::string& e : fc.evidence) line(out, "", e);
+    if (fc.crossing_available)
+      line(out, "crossings", std::to_string(fc.events) + " events, spectrum to f = " + g(fc.f_max) + " (bins of " +
+                                 g(fc.delta, 3) + "): T = " + g(fc.period) + ", p = " + g(fc.p, 3) + " (alpha " +
+                                 g(fc.alpha) + "), lap frequency " + g(fc.lap_frequency) + " (fastest disk " +
+                                 g(fc.fastest_lap_frequency) + ")");
+    for (const TrackedCluster& k : fc.clusters)
+      line(out, "tracked", "t = " + g(k.birth, 6) + (k.born_before ? " (or before)" : "") + " .. " + g(k.death, 6) +
+                               (k.alive_at_end ? " (alive at the end)" : " (dissolved)") + ": speed " + g(k.speed) +
+                               " [" + g(k.speed_low) + ", " + g(k.speed_high) + "], sd " + g(k.speed_sd, 2) + " over " +
+                               std::to_string(k.windows) + " laps, " + g(k.laps, 3) + " laps, l " +
+                               g(k.mean_length, 3) + ", " + g(k.mean_particles, 3) + " disks");
+    if (fc.spacetime_available) {
+      std::string m;
+      for (const ModeSummary& x : fc.modes) {
+        if (x.m > 4) break;
+        if (!m.empty()) m += "; ";
+        m += "m " + std::to_string(x.m) + ": P " + g(x.power, 3) + ", c " + (x.resolved ? g(x.phase_speed, 3) : std::string("unresolved")) +
+             ", sigma " + g(x.growth_rate, 2) + " +- " + g(x.growth_error, 1);
+      }
+      line(out, "modes", m + " (sigma over t = " + g(fc.growth_begin, 6) + " .. " + g(fc.growth_end, 6) + ")");
+    }
+  }
 
   const FluxSummary& fl = r.flux;
   line(out, "flux", fl.available ? "mean Phi " + g(fl.mean_Phi) + ", sd " + g(fl.sd_Phi) + " per " + g(fl.dt) +

@@ -8,12 +8,10 @@
 
 namespace granflow::analysis {
 
-namespace {
-std::mutex& planner_mutex() {
+std::mutex& fftw_planner_mutex() {
   static std::mutex m;
   return m;
 }
-}  // namespace
 
 RealFft::RealFft(std::size_t n) : n_(n) {
   if (n == 0) throw std::invalid_argument("RealFft: length must be positive");
@@ -30,13 +28,13 @@ RealFft::RealFft(std::size_t n) : n_(n) {
   }
   auto* c = static_cast<fftw_complex*>(complex_);
   const int ni = static_cast<int>(n);
-  std::lock_guard lock(planner_mutex());
+  std::lock_guard lock(fftw_planner_mutex());
   forward_ = fftw_plan_dft_r2c_1d(ni, real_, c, FFTW_ESTIMATE);
   backward_ = fftw_plan_dft_c2r_1d(ni, c, real_, FFTW_ESTIMATE);
 }
 
 RealFft::~RealFft() {
-  std::lock_guard lock(planner_mutex());
+  std::lock_guard lock(fftw_planner_mutex());
   fftw_destroy_plan(static_cast<fftw_plan>(forward_));
   fftw_destroy_plan(static_cast<fftw_plan>(backward_));
   fftw_free(real_);

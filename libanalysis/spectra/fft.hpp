@@ -5,9 +5,14 @@
 
 #include <complex>
 #include <cstddef>
+#include <mutex>
 #include <span>
 
 namespace granflow::analysis {
+
+/// FFTW's planner is not thread-safe: every plan in libanalysis is made and
+/// destroyed under this one mutex.
+[[nodiscard]] std::mutex& fftw_planner_mutex();
 
 class RealFft {
 public:

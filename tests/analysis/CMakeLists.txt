@@ -11,6 +11,7 @@ add_executable(test_analysis
   test_fits.cpp
   test_energy.cpp
   test_rng.cpp
+  test_flow_classes.cpp
 )
 target_link_libraries(test_analysis PRIVATE granflow::analysis GTest::gtest_main)
 # The statistical tests run 1000 realisations each; ~60 s in all on one core.

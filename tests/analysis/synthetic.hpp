@@ -3,8 +3,11 @@
 // fixed-sequence generator so every run of the suite sees the same data.
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <numbers>
+#include <numeric>
 #include <vector>
 
 #include <gsl/gsl_cdf.h>
@@ -44,6 +47,81 @@ inline Crossings poisson_crossings(Rng& rng, double t0, double t1, double rate, 
     c.direction.push_back(dir);
   }
   return c;
+}
+
+/// Renewal crossings (all down-slope) with Gamma(shape) intervals of mean
+/// 1 / rate: not Poisson (shape > 1: more regular, a broad spectral bump at
+/// the rate), yet no line.
+inline Crossings renewal_crossings(Rng& rng, double t0, double t1, double rate, double shape, int particles = 1000) {
+  Crossings c;
+  double t = t0 + gsl_ran_gamma(rng.gsl(), shape, 1.0 / (shape * rate)) * rng.uniform();
+  while (t < t1) {
+    c.time.push_back(t);
+    c.particle.push_back(static_cast<int>(rng.next() % static_cast<std::uint64_t>(particles)));
+    c.direction.push_back(1);
+    t += gsl_ran_gamma(rng.gsl(), shape, 1.0 / (shape * rate));
+  }
+  return c;
+}
+
+/// Disks on a ring of length L, moved by Euler steps of h with a velocity
+/// field v(i, X_i, t) (X_i unwrapped) and diffusion D, from x0. Crossings of
+/// x = L/2 are recorded (time linearly interpolated, ids 1..n), and frames of
+/// (x, y = 0) every frame_dt.
+struct DiskRun {
+  double L = 0.0;
+  std::size_t n = 0;
+  Crossings crossings;
+  std::vector<double> frame_time;
+  std::vector<std::vector<double>> frames;  ///< x, y interleaved
+};
+inline DiskRun simulate_disks(Rng& rng, double L, std::vector<double> X, double t1, double h, double frame_dt,
+                              double D, const std::function<double(std::size_t, double, double)>& v) {
+  DiskRun r;
+  r.L = L;
+  r.n = X.size();
+  const double s = std::sqrt(2.0 * D * h);
+  struct Ev {
+    double t;
+    int p, d;
+  };
+  std::vector<Ev> ev;
+  const auto steps = static_cast<std::size_t>(std::llround(t1 / h));
+  const auto every = static_cast<std::size_t>(std::llround(frame_dt / h));
+  auto side = [&](double x) { return std::floor((x - 0.5 * L) / L); };
+  for (std::size_t k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * h;
+    if (every > 0 && k % every == 0) {
+      std::vector<double> xy(2 * X.size(), 0.0);
+      for (std::size_t i = 0; i < X.size(); ++i) xy[2 * i] = X[i] - L * std::floor(X[i] / L);
+      r.frame_time.push_back(t);
+      r.frames.push_back(std::move(xy));
+    }
+    if (k == steps) break;
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      const double a = X[i];
+      const double b = a + v(i, a, t) * h + (s > 0.0 ? s * rng.normal() : 0.0);
+      const double sa = side(a), sb = side(b);
+      if (sa != sb) {
+        const double plane = 0.5 * L + L * std::max(sa, sb);
+        ev.push_back({t + h * (plane - a) / (b - a), static_cast<int>(i + 1), sb > sa ? 1 : -1});
+      }
+      X[i] = b;
+    }
+  }
+  std::stable_sort(ev.begin(), ev.end(), [](const Ev& p, const Ev& q) { return p.t < q.t; });
+  for (const Ev& e : ev) {
+    r.crossings.time.push_back(e.t);
+    r.crossings.particle.push_back(e.p);
+    r.crossings.direction.push_back(e.d);
+  }
+  return r;
+}
+
+inline std::vector<double> uniform_positions(Rng& rng, std::size_t n, double L) {
+  std::vector<double> x(n);
+  for (double& xi : x) xi = L * rng.uniform();
+  return x;
 }
 
 /// Stationary Gaussian AR(1): x_t = phi x_{t-1} + e_t, Var x = var, plus mean.

@@ -286,7 +286,15 @@ TEST_F(AnalyzeRun, SummaryAgreesWithRunDataFieldByField) {
   EXPECT_GE(s.clustering.p_red, 0.0);
   EXPECT_LE(s.clustering.p_red, 1.0);
   EXPECT_EQ(s.clustering.flux_line, s.clustering.p_red <= 0.01);
-  EXPECT_EQ(s.clustering.clustered, s.clustering.flux_line || s.clustering.geometric);
+  // "clustered" is the class verdict; the fig. 2 box at rho = 1 is not one
+  // (20 disks lapping a box of 20 d, the demo case).
+  ASSERT_TRUE(s.flow_class.available) << s.flow_class.missing;
+  EXPECT_EQ(s.clustering.clustered, s.flow_class.verdict == "cluster");
+  EXPECT_NE(s.flow_class.verdict, "cluster");
+  // The disks' mean velocity is the net crossings per disk and time, times L.
+  EXPECT_NEAR(s.flow_class.mean_velocity,
+              (static_cast<double>(x.down) - static_cast<double>(x.up)) * d.L / (static_cast<double>(d.n) * (x.bins * 10.0)),
+              0.02 * s.flow_class.mean_velocity);
   EXPECT_DOUBLE_EQ(s.clustering.v_c, d.L / s.clustering.period);
   ASSERT_TRUE(s.onset.available) << s.onset.missing;
   EXPECT_DOUBLE_EQ(s.onset.reference_begin, 250.0);
@@ -428,7 +436,8 @@ TEST_F(AnalyzeRun, PlotsWritesEveryFigureAndNeverOverwritesWithoutForce) {
   const std::string plots = dir + "/plots";
   const auto out = cli("analyze " + run + " " + short_run + " --plots " + plots);
   ASSERT_EQ(out.code, 0) << out.output;
-  for (const char* fig : {"rho1_mean_E", "rho1_flux", "rho1_E1", "rho1_spectrum", "rho1_spacetime", "short_mean_E",
+  for (const char* fig : {"rho1_mean_E", "rho1_flux", "rho1_E1", "rho1_spectrum", "rho1_spacetime", "rho1_crossings",
+                          "rho1_kw", "rho1_sigma", "short_mean_E",
                           "short_flux", "short_E1", "survival"}) {
     const fs::path png = fs::path(plots) / (std::string(fig) + ".png");
     const fs::path svg = fs::path(plots) / (std::string(fig) + ".svg");
@@ -450,7 +459,7 @@ TEST_F(AnalyzeRun, PlotsWritesEveryFigureAndNeverOverwritesWithoutForce) {
   EXPECT_EQ(again.code, 2);
   EXPECT_EQ(again.output, "granflow analyze: error: --plots: '" + plots +
                               "' already holds rho1_mean_E.png, rho1_mean_E.svg, rho1_mean_E.dat, rho1_flux.png, "
-                              "rho1_flux.svg, rho1_flux.dat, ... (17 in all); granflow never overwrites plot files "
+                              "rho1_flux.svg, rho1_flux.dat, ... (26 in all); granflow never overwrites plot files "
                               "unless asked (--force)\n");
   EXPECT_EQ(fs::last_write_time(fs::path(plots) / "rho1_flux.png"), before);
   const auto forced = cli("analyze " + run + " --plots " + plots + " --force");
