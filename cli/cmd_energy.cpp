@@ -1,5 +1,6 @@
 // granflow energy: mean E at chosen times, one column per run file.
 #include <boost/program_options.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -7,6 +8,9 @@
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
 #include "cli/safe_read.hpp"
+#ifdef GRANFLOW_WITH_ANALYZE
+#include "libanalysis/report/read_run.hpp"
+#endif
 
 namespace po = boost::program_options;
 
@@ -44,6 +48,20 @@ int cmd_energy(const std::vector<std::string>& args) {
   }
   std::vector<sim::RunData> data;
   for (const auto& r : runs) data.push_back(read_run_file_safely(r));
+  // A failed or unfinished run is shown, never silently tabulated as a good one.
+  std::vector<std::string> warnings;
+  for (const auto& d : data) {
+#ifdef GRANFLOW_WITH_ANALYZE
+    analysis::report::check_run_geometry(d);
+    for (const std::string& f : analysis::report::run_flags(d)) warnings.push_back(d.path + ": " + f);
+#else
+    if (!d.completed && d.end.rfind("stopped", 0) != 0)
+      warnings.push_back(d.path + ": " + (d.end == "failed" ? "FAILED RUN" : "INCOMPLETE RUN (" + d.end + ")"));
+#endif
+    if (!std::is_sorted(d.energy_time.begin(), d.energy_time.end()))
+      throw sim::InputError("'" + d.path + "': energy times are not increasing (damaged run file)");
+  }
+  for (const std::string& w : warnings) std::printf("# WARNING %s\n", w.c_str());
   std::printf("%10s", "t");
   for (const auto& d : data) {
     const auto it = d.scene.find("scene.name");

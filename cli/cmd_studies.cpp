@@ -145,6 +145,8 @@ int cmd_regimes(const std::vector<std::string>& args) {
       "stop-below", po::value(&o.stop_below), "stopped: E below this ... (default 1e-8)")(
       "stop-confirm", po::value(&o.stop_confirm), "... for this long (default 1)")(
       "accelerated-above", po::value(&o.accelerated_above), "accelerated: E above this (default 50)")(
+      "sample-every", po::value(&o.sample_every), "E sampled this often in the final window for the growth test (default 0.1)")(
+      "trend-alpha", po::value(&o.trend_alpha), "level of the growth test of E over the final window (default 0.01)")(
       "same-velocity", po::value(&o.same_velocity_tolerance), "steady starts agree when sd/mean <= this (default 0.1)")(
       "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)");
   const po::variables_map vm = parse_command_line(args, opts);
@@ -173,6 +175,7 @@ int cmd_phase_diagram(const std::vector<std::string>& args) {
       "rho", po::value<std::string>(), "grid of rho = n / L (default 0.25:1.5:0.25)")(
       "trials", po::value(&o.trials), "runs per point (default 10)")("t-max", po::value(&o.t_max), "(default 20000)")(
       "accelerated-above", po::value(&o.accelerated_above), "(default 500)")(
+      "trend-alpha", po::value(&o.trend_alpha), "level of the growth test of mean E over the second half (default 0.01)")(
       "static-below", po::value(&o.static_below), "mean E threshold of 'static' (default 1e-6)")(
       "below-after", po::value(&o.below_after), "the static test applies from this time (default 10)")(
       "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)")("alpha", po::value(&o.alpha), "(default 3)")(

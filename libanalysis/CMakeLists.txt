@@ -14,11 +14,13 @@ add_library(granflow_analysis
   onset/onset.cpp
   lifetimes/kaplan_meier.cpp
   lifetimes/exponential.cpp
+  lifetimes/episodes.cpp
   clusters/density.cpp
   clusters/cluster.cpp
   fits/power_law.cpp
   energy/restitution.cpp
   energy/series_stats.cpp
+  energy/trend.cpp
 )
 add_library(granflow::analysis ALIAS granflow_analysis)
 target_include_directories(granflow_analysis PUBLIC

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cli/studies/grid.hpp"
+#include "libanalysis/energy/trend.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
 #include "libsim/run/run.hpp"
@@ -65,7 +66,8 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
         const Spec sp{s, r, k};
         specs.push_back(sp);
         const std::string id = task_id(sp);
-        tasks.push_back({id, sim::scene_text(point_scene(o, sp, task_seed(o.study.seed, id)))});
+        tasks.push_back({id, sim::scene_text(point_scene(o, sp, task_seed(o.study.seed, id))) +
+                                 fmt("\n[phase_diagram]\ntrend_alpha = %.17g\n", o.trend_alpha)});
       }
   PhaseDiagramResult res;
   res.options = o;
@@ -101,6 +103,31 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
         }
         r.set("max_E", mx);
         r.set("mean_E_late", k ? late / static_cast<double>(k) : NAN);
+        // A run that reached t_max below 500 is uniform only if mean E has
+        // stopped changing over its second half.
+        std::string trend_cls = cls;
+        double slope = NAN, slope_error = NAN, p = NAN;
+        if (cls == "uniform") {
+          std::vector<double> tt, ee;
+          for (std::size_t j = 0; j < en.mean_E.size(); ++j)
+            if (en.time[j] >= 0.5 * run.time()) {
+              tt.push_back(en.time[j]);
+              ee.push_back(en.mean_E[j]);
+            }
+          analysis::TrendOptions to;
+          to.alpha = o.trend_alpha;
+          const analysis::GrowthResult g = analysis::growth_test(tt, ee, to);
+          trend_cls = g.verdict == analysis::Growth::stationary ? "uniform"
+                      : g.verdict == analysis::Growth::growing  ? "accelerated"
+                                                                : "undecided";
+          slope = g.whole.slope;
+          slope_error = g.whole.slope_error;
+          p = g.whole.p_value;
+        }
+        r.set("trend_class", trend_cls);
+        r.set("E_slope", slope);
+        r.set("E_slope_error", slope_error);
+        r.set("E_trend_p", p);
         return r;
       },
       ro);
@@ -117,6 +144,10 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
     pr.final_E = rec.real("final_E");
     pr.max_E = rec.real("max_E");
     pr.mean_E_late = rec.real("mean_E_late");
+    pr.trend_cls = rec.text("trend_class");
+    pr.E_slope = rec.real("E_slope");
+    pr.E_slope_error = rec.real("E_slope_error");
+    pr.E_trend_p = rec.real("E_trend_p");
     res.runs.push_back(pr);
   }
   res.points = phase_points(res.runs);
@@ -142,6 +173,10 @@ std::vector<PhasePoint> phase_points(const std::vector<PhaseRun>& runs) {
     else if (r.cls == "uniform") ++p->uniform;
     else if (r.cls == "static") ++p->static_;
     else ++p->failed;
+    p->trend_accelerated += r.trend_cls == "accelerated";
+    p->trend_uniform += r.trend_cls == "uniform";
+    p->trend_undecided += r.trend_cls == "undecided";
+    p->disagree += r.trend_cls != r.cls;
   }
   for (auto& p : pts) {
     // "more than 50% of the trials" (the paper, Fig. 3).
@@ -149,6 +184,11 @@ std::vector<PhasePoint> phase_points(const std::vector<PhaseRun>& runs) {
             : 2 * p.uniform > p.runs   ? "uniform"
             : 2 * p.static_ > p.runs   ? "static"
                                        : "mixed";
+    p.trend_cls = 2 * p.trend_accelerated > p.runs ? "accelerated"
+                  : 2 * p.trend_uniform > p.runs   ? "uniform"
+                  : 2 * p.static_ > p.runs         ? "static"
+                  : 2 * p.trend_undecided > p.runs ? "undecided"
+                                                   : "mixed";
     double sum = 0.0;
     int k = 0;
     for (const auto& r : runs)
@@ -226,10 +266,17 @@ std::string phase_diagram_table(const PhaseDiagramResult& r) {
   std::string out = fmt("Phase diagram, L = %.5g: %d runs per point; accelerated: mean E > %g by t = %g; static: mean E < %g "
                         "(from t = %g); uniform otherwise; a point takes the class of > 50%% of its runs\n",
                         1.002 * o.n_s, o.trials, o.accelerated_above, o.t_max, o.static_below, o.below_after);
-  Table t({"sin theta", "rho", "n", "accel.", "uniform", "static", "failed", "class", "mean E (uniform runs)"});
+  out += fmt("trend class: a run that reached t_max is uniform when mean E is stationary over its second half, accelerated "
+             "when it is still growing there (not slowing), undecided otherwise (growth test, alpha %g); differ: runs whose "
+             "two classes differ\n",
+             o.trend_alpha);
+  Table t({"sin theta", "rho", "n", "accel.", "uniform", "static", "failed", "class", "mean E (uniform runs)",
+           "trend acc./uni./undec.", "trend class", "differ"});
   for (const auto& p : r.points)
     t.row({value_label(p.sin_theta), value_label(p.rho), std::to_string(p.n), std::to_string(p.accelerated),
-           std::to_string(p.uniform), std::to_string(p.static_), std::to_string(p.failed), p.cls, num(p.mean_E_uniform, 3)});
+           std::to_string(p.uniform), std::to_string(p.static_), std::to_string(p.failed), p.cls, num(p.mean_E_uniform, 3),
+           fmt("%d/%d/%d", p.trend_accelerated, p.trend_uniform, p.trend_undecided), p.trend_cls,
+           std::to_string(p.disagree)});
   out += t.text();
   // The map: a letter per point, rho down the rows as in a plot.
   std::vector<double> ss, rs;
@@ -273,6 +320,7 @@ Json phase_diagram_json(const PhaseDiagramResult& r) {
   p["n_s"] = o.n_s;
   p["L"] = 1.002 * o.n_s;
   p["alpha"] = o.alpha;
+  p["trend_alpha"] = o.trend_alpha;
   p["seed"] = static_cast<std::int64_t>(o.study.seed);
   j["parameters"] = p;
   Json pts = Json::array();
@@ -288,6 +336,11 @@ Json phase_diagram_json(const PhaseDiagramResult& r) {
     x["failed"] = q.failed;
     x["class"] = q.cls;
     x["mean_E_uniform"] = q.mean_E_uniform;
+    x["trend_accelerated"] = q.trend_accelerated;
+    x["trend_uniform"] = q.trend_uniform;
+    x["trend_undecided"] = q.trend_undecided;
+    x["trend_class"] = q.trend_cls;
+    x["disagree"] = q.disagree;
     pts.push(std::move(x));
   }
   j["points"] = pts;
@@ -302,6 +355,10 @@ Json phase_diagram_json(const PhaseDiagramResult& r) {
     y["final_E"] = x.final_E;
     y["max_E"] = x.max_E;
     y["mean_E_late"] = x.mean_E_late;
+    y["trend_class"] = x.trend_cls;
+    y["E_slope"] = x.E_slope;
+    y["E_slope_error"] = x.E_slope_error;
+    y["E_trend_p"] = x.E_trend_p;
     runs.push(std::move(y));
   }
   j["runs"] = runs;

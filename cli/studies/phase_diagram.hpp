@@ -8,6 +8,10 @@
 // the run stops as soon as its class is known (stop.mean_E_above,
 // stop.mean_E_below, stop.below_after). A point takes the class of more than
 // half of its runs, else it is "mixed".
+// Beside the paper's rule, a class from the growth of mean E over the second
+// half of a run that reached t_max (analysis::growth_test): stationary ->
+// uniform, growing -> accelerated, otherwise undecided at t_max; runs that
+// stopped keep their class. Both are reported and compared point by point.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -25,6 +29,7 @@ struct PhaseDiagramOptions {
   double below_after = 10.0;   // every run starts at rest: the static test starts here
   int n_s = 20;                // L = 20.04
   double alpha = 3.0;
+  double trend_alpha = 0.01;  // level of the growth test
   StudyOptions study;
 };
 
@@ -40,6 +45,8 @@ struct PhaseRun {
   std::int64_t n = 0;
   std::string cls;  // accelerated | uniform | static | failed
   double t_end = 0, final_E = 0, max_E = 0, mean_E_late = 0;  // mean_E_late: time average over the second half
+  std::string trend_cls;  // accelerated | uniform | undecided | static | failed (from the growth test)
+  double E_slope = NAN, E_slope_error = NAN, E_trend_p = NAN;  // of mean E over the second half
 };
 
 struct PhasePoint {
@@ -47,6 +54,9 @@ struct PhasePoint {
   std::int64_t n = 0;
   int runs = 0, accelerated = 0, uniform = 0, static_ = 0, failed = 0;
   std::string cls;  // the majority (> 50%) class, or "mixed"
+  int trend_accelerated = 0, trend_uniform = 0, trend_undecided = 0;
+  std::string trend_cls;  // the same majority rule on the trend classes
+  int disagree = 0;       // runs whose two classes differ
   double mean_E_uniform = NAN;  // mean over its uniform runs of their late time-average
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cli/studies/grid.hpp"
+#include "libanalysis/energy/trend.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
 #include "libsim/observe/energy.hpp"
@@ -17,6 +18,7 @@ std::string to_string(Outcome o) {
     case Outcome::stopped: return "stopped";
     case Outcome::steady: return "steady";
     case Outcome::accelerated: return "accelerated";
+    case Outcome::undecided: return "undecided";
     case Outcome::failed: return "failed";
   }
   return "?";
@@ -28,6 +30,7 @@ Outcome outcome_from(const std::string& s) {
   if (s == "stopped") return Outcome::stopped;
   if (s == "steady") return Outcome::steady;
   if (s == "accelerated") return Outcome::accelerated;
+  if (s == "undecided") return Outcome::undecided;
   return Outcome::failed;
 }
 
@@ -66,6 +69,9 @@ Record single_particle(const RegimesOptions& o, const sim::Scene& sc) {
   double x_unwrapped = s.x[0], x_prev = s.x[0];
   double x_at_w = NAN, x_at_mid = NAN, E_sum = 0.0, max_E = 0.0, below_since = -1.0;
   std::int64_t E_count = 0;
+  std::vector<double> wt, wE;  // E in the final window, every sample_every
+  const std::int64_t sample_chunks = std::max<std::int64_t>(1, std::llround(o.sample_every / (static_cast<double>(chunk) * dt)));
+  std::int64_t chunks_in_window = 0;
   Outcome outcome = Outcome::steady;
   double t = 0.0;
   for (std::int64_t done = 0; done < total;) {
@@ -89,6 +95,10 @@ Record single_particle(const RegimesOptions& o, const sim::Scene& sc) {
     if (t >= t_w) {
       E_sum += E;
       ++E_count;
+      if (chunks_in_window++ % sample_chunks == 0) {
+        wt.push_back(t);
+        wE.push_back(E);
+      }
     }
     if (E > o.accelerated_above) {
       outcome = Outcome::accelerated;
@@ -104,10 +114,32 @@ Record single_particle(const RegimesOptions& o, const sim::Scene& sc) {
       below_since = -1.0;
     }
   }
+  // Below the thresholds at t_max is not yet steady: E must have stopped
+  // changing over the final window.
+  const Outcome by_threshold = outcome;
+  std::string growth;
+  double slope = NAN, slope_error = NAN, trend_p = NAN;
+  if (outcome == Outcome::steady) {
+    analysis::TrendOptions to;
+    to.alpha = o.trend_alpha;
+    const analysis::GrowthResult g = analysis::growth_test(wt, wE, to);
+    growth = analysis::to_string(g.verdict) + ": " + g.why;
+    slope = g.whole.slope;
+    slope_error = g.whole.slope_error;
+    trend_p = g.whole.p_value;
+    outcome = g.verdict == analysis::Growth::stationary ? Outcome::steady
+              : g.verdict == analysis::Growth::growing  ? Outcome::accelerated
+                                                        : Outcome::undecided;
+  }
   Record r;
   r.set("outcome", to_string(outcome));
+  r.set("threshold_outcome", to_string(by_threshold));
+  r.set("growth", growth);
+  r.set("E_slope", slope);
+  r.set("E_slope_error", slope_error);
+  r.set("E_trend_p", trend_p);
   r.set("t_end", t);
-  if (outcome == Outcome::steady) {
+  if (by_threshold == Outcome::steady) {
     const double span = o.t_max - t_w;
     r.set("mean_u", (x_unwrapped - x_at_w) / span);
     r.set("mean_u_first", (x_at_mid - x_at_w) / (0.5 * span));
@@ -137,6 +169,8 @@ RegimesResult run_regimes(const RegimesOptions& in) {
   if (!(o.t_max > 0.0)) throw sim::InputError("--t-max must be positive");
   if (!(o.window > 0.0 && o.window <= 1.0)) throw sim::InputError("--window must be in (0, 1]");
   if (!(o.accelerated_above > 0.0)) throw sim::InputError("--accelerated-above must be positive");
+  if (!(o.sample_every > 0.0)) throw sim::InputError("--sample-every must be positive");
+  if (!(o.trend_alpha > 0.0 && o.trend_alpha < 1.0)) throw sim::InputError("--trend-alpha must be in (0, 1)");
   if (o.u0.empty() || o.v0.empty()) throw sim::InputError("--u0 and --v0 need at least one value each");
   for (double u : o.u0)
     for (double v : o.v0)
@@ -153,8 +187,8 @@ RegimesResult run_regimes(const RegimesOptions& in) {
           starts.push_back(st);
           const std::string id = task_id(st);
           const sim::Scene sc = start_scene(o, st, task_seed(o.study.seed, id));
-          tasks.push_back({id, sim::scene_text(sc) + fmt("\n[regimes]\nwindow = %.17g\nstop_below = %.17g\nstop_confirm = %.17g\naccelerated_above = %.17g\n",
-                                                         o.window, o.stop_below, o.stop_confirm, o.accelerated_above)});
+          tasks.push_back({id, sim::scene_text(sc) + fmt("\n[regimes]\nwindow = %.17g\nstop_below = %.17g\nstop_confirm = %.17g\naccelerated_above = %.17g\nsample_every = %.17g\ntrend_alpha = %.17g\n",
+                                                         o.window, o.stop_below, o.stop_confirm, o.accelerated_above, o.sample_every, o.trend_alpha)});
         }
   RegimesResult res;
   res.options = o;
@@ -182,6 +216,11 @@ RegimesResult run_regimes(const RegimesOptions& in) {
     run.mean_u_second = rec.real("mean_u_second");
     run.mean_E = rec.real("mean_E");
     run.max_E = rec.real("max_E");
+    run.threshold_outcome = outcome_from(rec.text("threshold_outcome"));
+    run.growth = rec.text("growth");
+    run.E_slope = rec.real("E_slope");
+    run.E_slope_error = rec.real("E_slope_error");
+    run.E_trend_p = rec.real("E_trend_p");
     res.runs.push_back(run);
   }
   res.points = regime_points(res.runs, o);
@@ -206,8 +245,12 @@ std::vector<RegimePoint> regime_points(const std::vector<RegimeRun>& runs, const
       case Outcome::stopped: ++p->stopped; break;
       case Outcome::steady: ++p->steady; break;
       case Outcome::accelerated: ++p->accelerated; break;
+      case Outcome::undecided: ++p->undecided; break;
       case Outcome::failed: ++p->failed; break;
     }
+    p->threshold_steady += r.threshold_outcome == Outcome::steady;
+    p->threshold_accelerated += r.threshold_outcome == Outcome::accelerated;
+    p->disagree += r.threshold_outcome != r.outcome;
   }
   for (auto& p : pts) {
     double sum = 0.0, sum2 = 0.0;
@@ -224,9 +267,12 @@ std::vector<RegimePoint> regime_points(const std::vector<RegimeRun>& runs, const
     p.spread = k > 1 && p.mean_u != 0.0 ? p.sd_u / std::abs(p.mean_u) : NAN;
     if (p.failed == p.runs) p.label = "-";
     else if (p.stopped + p.failed == p.runs) p.label = "A";
+    else if (p.accelerated == 0 && p.steady == 0) p.label = "?";
     else if (p.accelerated == 0) p.label = "B";
     else if (p.steady == 0) p.label = "C";
     else p.label = "B|C";
+    // Some starts still undecided at t_max: the label is provisional.
+    if (p.undecided > 0 && p.label != "?") p.label += "?";
   }
   (void)o;
   return pts;
@@ -348,11 +394,14 @@ std::vector<Comparison> compare_regimes(const RegimeBoundaries& b, const Referen
 
 std::string regimes_table(const RegimesResult& r) {
   const auto& o = r.options;
-  Table t({"sin theta", "runs", "stopped", "steady", "accel.", "fail", "mean u (steady)", "sd/mean", "regime"});
+  Table t({"sin theta", "runs", "stopped", "steady", "accel.", "undec.", "fail", "mean u (steady)", "sd/mean", "regime",
+           "thr. steady", "thr. accel.", "differ"});
   for (const auto& p : r.points)
     t.row({value_label(p.sin_theta), std::to_string(p.runs), fmt("%.2f", double(p.stopped) / p.runs),
-           fmt("%.2f", double(p.steady) / p.runs), fmt("%.2f", double(p.accelerated) / p.runs), std::to_string(p.failed),
-           num(p.mean_u, 4), num(p.spread, 2), p.label});
+           fmt("%.2f", double(p.steady) / p.runs), fmt("%.2f", double(p.accelerated) / p.runs),
+           fmt("%.2f", double(p.undecided) / p.runs), std::to_string(p.failed), num(p.mean_u, 4), num(p.spread, 2),
+           p.label, fmt("%.2f", double(p.threshold_steady) / p.runs), fmt("%.2f", double(p.threshold_accelerated) / p.runs),
+           std::to_string(p.disagree)});
   const auto& b = r.boundaries;
   std::string out = fmt("Single particle (n = 1, L = %.5g): %zu sin theta x %zu starts (u0 in {", 1.002 * o.n_s,
                         o.sin_theta.size(), o.u0.size() * o.v0.size() * static_cast<std::size_t>(o.repeats));
@@ -360,8 +409,10 @@ std::string regimes_table(const RegimesResult& r) {
   out += "}, v0 in {";
   for (std::size_t k = 0; k < o.v0.size(); ++k) out += (k ? "," : "") + value_label(o.v0[k]);
   out += fmt("}, %d drop heights each), t_max = %g\n", o.repeats, o.t_max);
-  out += fmt("stopped: E < %g for %g; accelerated: E > %g; steady: neither by t_max (mean u over the last %g%%)\n",
-             o.stop_below, o.stop_confirm, o.accelerated_above, 100 * o.window);
+  out += fmt("stopped: E < %g for %g; accelerated: E > %g, or E still growing over the last %g%% of t_max (trend of block "
+             "means, alpha %g, not slowing); steady: E stationary there (mean u over it); undecided: neither at t_max\n"
+             "thr. steady / thr. accel.: the thresholds alone (steady = E stayed below %g); differ: runs the two call differently\n",
+             o.stop_below, o.stop_confirm, o.accelerated_above, 100 * o.window, o.trend_alpha, o.accelerated_above);
   out += t.text();
   std::string isolated;
   for (double s : b.isolated_steady) isolated += (isolated.empty() ? "" : ", ") + value_label(s);
@@ -403,6 +454,8 @@ Json regimes_json(const RegimesResult& r) {
   p["stop_below"] = o.stop_below;
   p["stop_confirm"] = o.stop_confirm;
   p["accelerated_above"] = o.accelerated_above;
+  p["sample_every"] = o.sample_every;
+  p["trend_alpha"] = o.trend_alpha;
   p["same_velocity_tolerance"] = o.same_velocity_tolerance;
   p["n_s"] = o.n_s;
   p["seed"] = static_cast<std::int64_t>(o.study.seed);
@@ -416,6 +469,10 @@ Json regimes_json(const RegimesResult& r) {
     x["steady"] = q.steady;
     x["accelerated"] = q.accelerated;
     x["failed"] = q.failed;
+    x["undecided"] = q.undecided;
+    x["threshold_steady"] = q.threshold_steady;
+    x["threshold_accelerated"] = q.threshold_accelerated;
+    x["disagree"] = q.disagree;
     x["mean_u_steady"] = q.mean_u;
     x["sd_u_steady"] = q.sd_u;
     x["regime"] = q.label;
@@ -453,6 +510,11 @@ Json regimes_json(const RegimesResult& r) {
     y["mean_u_second_half"] = x.mean_u_second;
     y["mean_E"] = x.mean_E;
     y["max_E"] = x.max_E;
+    y["threshold_outcome"] = to_string(x.threshold_outcome);
+    y["growth"] = x.growth;
+    y["E_slope"] = x.E_slope;
+    y["E_slope_error"] = x.E_slope_error;
+    y["E_trend_p"] = x.E_trend_p;
     runs.push(std::move(y));
   }
   j["runs"] = runs;

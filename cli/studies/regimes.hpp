@@ -5,6 +5,12 @@
 //   accelerated (regime C): E exceeds accelerated_above;
 //   steady      (regime B): neither by t_max; its mean velocity down the slope
 //               is measured over the final window.
+// A run that neither stops nor crosses accelerated_above by t_max is then
+// classified by the growth of E over the final window (analysis::growth_test:
+// block-mean trend with autocorrelation-corrected errors): stationary ->
+// steady, growing -> accelerated, anything else -> undecided at t_max. The
+// threshold-only class (steady whenever E stayed below accelerated_above)
+// is kept beside it as threshold_outcome and the two are compared.
 // A disk resting in a groove is stable for every sin theta below ~0.5, so
 // stopping competes with every moving state: each sin theta is reported as
 // the fractions of starts that stop, stay steady or accelerate, and the
@@ -28,6 +34,8 @@ struct RegimesOptions {
   double stop_below = 1e-8;              // "stopped": E below this ...
   double stop_confirm = 1.0;             // ... for this long without a break
   double accelerated_above = 50.0;       // "accelerated": E above this (the starts hold at most 8)
+  double sample_every = 0.1;             // E sampled this often in the final window for the growth test
+  double trend_alpha = 0.01;             // level of the growth test
   // Steady runs at one sin theta reach "the same" mean velocity when their
   // spread (sd / mean over the starts) is at most this.
   double same_velocity_tolerance = 0.1;
@@ -35,7 +43,7 @@ struct RegimesOptions {
   StudyOptions study;
 };
 
-enum class Outcome { stopped, steady, accelerated, failed };
+enum class Outcome { stopped, steady, accelerated, undecided, failed };
 std::string to_string(Outcome o);
 
 struct RegimeRun {
@@ -48,11 +56,16 @@ struct RegimeRun {
   double mean_u_second = 0.0;
   double mean_E = 0.0;        // over the final window (steady)
   double max_E = 0.0;
+  Outcome threshold_outcome = Outcome::failed;  // thresholds alone: steady when E stayed below accelerated_above
+  std::string growth;                           // growth_test verdict and its evidence over the final window ("" when the run ended early)
+  double E_slope = NAN, E_slope_error = NAN, E_trend_p = NAN;  // of E over the final window
 };
 
 struct RegimePoint {
   double sin_theta = 0.0;
-  int runs = 0, stopped = 0, steady = 0, accelerated = 0, failed = 0;
+  int runs = 0, stopped = 0, steady = 0, accelerated = 0, undecided = 0, failed = 0;
+  int threshold_steady = 0, threshold_accelerated = 0;  // by thresholds alone
+  int disagree = 0;  // runs whose outcome differs from threshold_outcome
   double mean_u = 0.0, sd_u = 0.0, spread = 0.0;  // of the steady runs' mean velocities; spread = sd / mean
   std::string label;  // A (all stop), B (movers steady), C (movers accelerate), B|C (both), - (failed)
 };

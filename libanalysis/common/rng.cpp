@@ -1,5 +1,7 @@
 #include "libanalysis/common/rng.hpp"
 
+#include <bit>
+
 #include <gsl/gsl_randist.h>
 
 namespace granflow::analysis {
@@ -80,5 +82,14 @@ std::uint64_t Rng::next() { return xoshiro_next(s_); }
 double Rng::uniform() { return to_unit(next()); }
 
 double Rng::normal() { return gsl_ran_gaussian_ziggurat(&view_, 1.0); }
+
+std::uint64_t data_seed(std::uint64_t seed, std::span<const double> x) {
+  std::uint64_t h = seed;
+  for (double v : x) {
+    std::uint64_t z = h ^ std::bit_cast<std::uint64_t>(v);
+    h = splitmix64(z);
+  }
+  return h;
+}
 
 }  // namespace granflow::analysis

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include <gsl/gsl_rng.h>
 
@@ -19,6 +20,11 @@ namespace granflow::analysis {
 /// (e.g. realisation i of a study): two splitmix64 mixes, so neighbouring
 /// streams are uncorrelated.
 [[nodiscard]] std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
+
+/// A seed fixed by a series' bits and `seed`: a Monte Carlo test seeded by
+/// it gives the same data the same surrogates (reproducible) while different
+/// series meet independent ones, as a false-alarm rate over many series needs.
+[[nodiscard]] std::uint64_t data_seed(std::uint64_t seed, std::span<const double> x);
 
 /// xoshiro256** (Blackman & Vigna 2018), state filled by splitmix64(seed).
 /// uniform() is (next() >> 11) * 2^-53, in [0, 1).

@@ -83,11 +83,13 @@ void flow_state(const RunInput& in, const AnalyzeOptions& o, double transient, F
   }
 }
 
-Plateau plateau(std::span<const double> t, std::span<const double> x, double t_begin, double t_end) {
+Plateau plateau(std::span<const double> t, std::span<const double> x, double t_begin, double t_end,
+                const TrendOptions& trend) {
   Plateau p;
   p.t_begin = t_begin;
   p.t_end = t_end;
   p.stats = window_stats(t, x, t_begin, t_end);
+  p.trend = window_trend(t, x, t_begin, t_end, trend);
   if (p.stats.n < 2) p.missing = "fewer than 2 samples in t = " + num(t_begin) + " .. " + num(t_end);
   else p.available = true;
   return p;
@@ -100,7 +102,7 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
   RunSummary& s = rep.summary;
   RunSeries& ser = rep.series;
   s.scene = {in.path, in.name, in.n, in.n_s, in.L, in.rho(), in.sin_theta, in.t_end, in.t_reached,
-             in.completed, in.end, in.failure};
+             in.completed, in.end, in.failure, in.flags};
   const double t_end = in.t_reached;
   s.transient = o.transient >= 0.0 ? o.transient : std::min(300.0, t_end / 4.0);
   s.dt_flux = o.dt_flux;
@@ -166,6 +168,7 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
   // Onset of clustering, or censored at the end.
   OnsetSummary& on = s.onset;
   on.window = o.onset_window;
+  on.alpha = o.onset_alpha;
   on.reference_begin = transient;
   on.reference_end = transient + std::min(o.reference_length, (t_end - transient) / 4.0);
   if (!s.flux.available) {
@@ -182,6 +185,7 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
       oo.reference_begin = on.reference_begin;
       oo.reference_end = on.reference_end;
       oo.window = o.onset_window;
+      oo.alpha = o.onset_alpha;
       const OnsetResult r = detect_onset(ser.flux.net, ser.flux.t0, ser.flux.dt, oo);
       on.available = true;
       on.censored = r.censored;
@@ -189,6 +193,8 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
       on.t_detect = r.t_detect;
       on.t_end = r.t_end;
       on.threshold = r.threshold;
+      on.p_value = r.p_value;
+      on.phi = r.phi;
       on.before_reference = r.censored && cv.available && cv.flux_line;
     } catch (const std::exception& e) {
       on.missing = std::string("onset test failed: ") + e.what();
@@ -253,6 +259,23 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
       const ClusteredVerdict v = clustered_verdict(cv.flux_line, onset_seen, cs);
       cv.geometric = v.geometric;
       cv.clustered = v.clustered();
+    }
+    ClusterEpisodes& ce = s.cluster_episodes;
+    if (!clusters.empty()) {
+      std::vector<std::uint8_t> present(clusters.size());
+      for (std::size_t k = 0; k < clusters.size(); ++k) present[k] = clusters[k].found ? 1 : 0;
+      ce.available = true;
+      ce.episodes = presence_episodes(cluster_t, present, o.episodes);
+      for (const Episode& e : ce.episodes) {
+        ce.dissolved += e.dissolved;
+        ce.longest_frames = std::max(ce.longest_frames, e.frames);
+      }
+      if (cv.available && onset_seen && ce.longest_frames >= o.min_episode_frames) {
+        cv.episode = true;
+        cv.clustered = true;
+      }
+    } else {
+      ce.missing = "no snapshots at or after t = " + num(cg.t_from);
     }
     if (cg.snapshots == 0) {
       cg.missing = "no snapshots at or after t = " + num(cg.t_from);
@@ -319,16 +342,38 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
   // Energy plateaus before and after onset.
   EnergySummary& en = s.energy;
   const double split = onset_seen ? on.t_onset : inf;
-  en.before = plateau(in.energy_time, in.mean_E, transient, split);
-  if (onset_seen) en.after = plateau(in.energy_time, in.mean_E, on.t_onset, inf);
+  en.before = plateau(in.energy_time, in.mean_E, transient, split, o.trend);
+  if (onset_seen) en.after = plateau(in.energy_time, in.mean_E, on.t_onset, inf, o.trend);
   else en.after.missing = on.available ? "no onset: uniform to the end" : "no onset test";
   en.tracked = in.tracked_particle;
   if (in.tracked_particle == 0 || in.E_tracked.size() != in.energy_time.size()) {
     en.tracked_before.missing = en.tracked_after.missing = "no tracked particle in the file";
   } else {
-    en.tracked_before = plateau(in.energy_time, in.E_tracked, transient, split);
-    if (onset_seen) en.tracked_after = plateau(in.energy_time, in.E_tracked, on.t_onset, inf);
+    en.tracked_before = plateau(in.energy_time, in.E_tracked, transient, split, o.trend);
+    if (onset_seen) en.tracked_after = plateau(in.energy_time, in.E_tracked, on.t_onset, inf, o.trend);
     else en.tracked_after.missing = en.after.missing;
+  }
+
+  // Uniform only once the last plateau is one: mean E stationary there.
+  FlowState& f = s.flow;
+  if (f.available && f.state == "uniform") {
+    const Plateau& last = onset_seen ? en.after : en.before;
+    f.trend = last.trend;
+    const std::string where = " over t = " + num(last.t_begin) + " .. end: ";
+    switch (last.trend.verdict) {
+      case Trend::stationary: f.why += "; mean E stationary" + where + last.trend.why; break;
+      case Trend::rising:
+      case Trend::falling:
+        f.state = "transient";
+        f.why = std::string("still ") + (last.trend.verdict == Trend::rising ? "rising" : "falling") + where +
+                last.trend.why + " (no verdict yet)";
+        break;
+      case Trend::undecided:
+        f.state = "undecided";
+        f.why = "mean E between " + num(f.static_below) + " and " + num(f.accelerated_above) + ", trend" + where +
+                last.trend.why;
+        break;
+    }
   }
   return rep;
 }
@@ -342,9 +387,19 @@ EnsembleSummary analyze_ensemble(std::span<const RunSummary> runs, double confid
     if (st == "accelerated") ++e.accelerated;
     else if (st == "static") ++e.static_;
     else if (st == "uniform") ++e.uniform;
+    else if (st == "transient") ++e.transient;
+    else if (st == "undecided") ++e.undecided;
     else ++e.unknown;
+    e.flagged += !r.scene.flags.empty();
+    if (r.cluster_episodes.available)
+      for (const Episode& ep : r.cluster_episodes.episodes) {
+        e.cluster_times.push_back(ep.duration());
+        e.cluster_observed.push_back(ep.dissolved ? 1 : 0);
+      }
     if (r.clustering.available && r.clustering.clustered) ++e.clustered;
-    if (st != "uniform") {
+    // Transient or undecided mean E says nothing against uniform flow before
+    // an onset: such runs enter; accelerated and static ones never flowed uniformly.
+    if (st != "uniform" && st != "transient" && st != "undecided") {
       e.excluded.push_back(r.scene.path + ": flow is " + st);
     } else if (!r.onset.available) {
       e.excluded.push_back(r.scene.path + ": " + r.onset.missing);
@@ -356,6 +411,13 @@ EnsembleSummary analyze_ensemble(std::span<const RunSummary> runs, double confid
       e.times.push_back(r.onset.censored ? r.onset.t_end : r.onset.t_onset);
       e.observed.push_back(r.onset.censored ? 0 : 1);
     }
+  }
+  if (!e.cluster_times.empty()) {
+    e.cluster_life.available = true;
+    e.cluster_survival = kaplan_meier(e.cluster_times, e.cluster_observed, confidence);
+    e.cluster_median = median_lifetime(e.cluster_survival);
+  } else {
+    e.cluster_life.missing = "no cluster episode in any run";
   }
   if (e.times.empty()) {
     e.missing = "no run with uniform flow and an onset test";

@@ -14,10 +14,13 @@
 
 #include "libanalysis/clusters/cluster.hpp"
 #include "libanalysis/energy/series_stats.hpp"
+#include "libanalysis/energy/trend.hpp"
 #include "libanalysis/flux/flux.hpp"
+#include "libanalysis/lifetimes/episodes.hpp"
 #include "libanalysis/lifetimes/exponential.hpp"
 #include "libanalysis/lifetimes/kaplan_meier.hpp"
 #include "libanalysis/report/run_input.hpp"
+#include "libanalysis/onset/onset.hpp"
 #include "libanalysis/spectra/periodicity.hpp"
 
 namespace granflow::analysis::report {
@@ -46,6 +49,15 @@ struct AnalyzeOptions {
   /// The zoomed space-time panel covers the last zoom_periods T (at least
   /// 20, at most 150 frames; the last 100 frames when there is no T).
   double zoom_periods = 2.0;
+  /// Plateaus and the uniform state need a stationary mean E (trend test);
+  /// a rising or falling one is a transient, an imprecise one undecided.
+  TrendOptions trend{};
+  double onset_alpha = OnsetOptions{}.alpha;  ///< false alarms per run against AR(1) red noise
+  /// Episodes of the geometric detector (a cluster present in consecutive
+  /// snapshots, one-frame misses bridged); one of at least this many
+  /// snapshots after a located onset makes the run clustered.
+  EpisodeOptions episodes{};
+  std::size_t min_episode_frames = 10;
 };
 
 /// A part of the summary that may be missing (no snapshots, series too short).
@@ -60,14 +72,20 @@ struct SceneSummary {
   double L = nan, rho = nan, sin_theta = nan, t_end = nan, t_reached = nan;
   bool completed = false;
   std::string end, failure;
+  std::vector<std::string> flags;  ///< RunInput::flags: not a good, finished run
 };
 
 struct FlowState : Part {
-  std::string state = "unknown";  ///< accelerated | static | uniform | unknown
+  /// accelerated | static | uniform | transient | undecided | unknown.
+  /// uniform: mean E stationary (trend test) over the last plateau;
+  /// transient: still rising or falling there (no verdict yet);
+  /// undecided: no significant trend, but too imprecise for a plateau.
+  std::string state = "unknown";
   std::string why;                ///< the rule that decided
   double final_mean_E = nan, max_mean_E = nan;
   double static_below = nan, accelerated_above = nan;
   bool growing = false;  ///< mean E rose significantly over the three steps of the last half
+  TrendResult trend;     ///< of mean E over the last plateau window (after onset, else from the transient)
 };
 
 struct FluxSummary : Part {
@@ -81,6 +99,9 @@ struct ClusteringVerdict : Part {
   bool clustered = false;  ///< flux_line || geometric (analysis::clustered_verdict)
   bool flux_line = false;  ///< the flux after the transient has a line above red noise
   bool geometric = false;  ///< onset located and a cluster in >= half the snapshots after it
+  /// onset located and a cluster episode of >= min_episode_frames snapshots
+  /// after it (one that formed and dissolved within the run counts)
+  bool episode = false;
   double p_red = nan, p_red_chi_square = nan, p_white = nan, alpha = nan;
   double period = nan;  ///< T of the tested line (refined), whether or not significant
   double v_c = nan;     ///< L / T
@@ -95,6 +116,7 @@ struct OnsetSummary : Part {
   bool before_reference = false;
   double t_onset = nan, t_detect = nan, t_end = nan;
   double reference_begin = nan, reference_end = nan, window = nan, threshold = nan;
+  double p_value = nan, alpha = nan, phi = nan;  ///< AR(1) surrogate null (detect_onset)
 };
 
 struct ClusterGeometry : Part {
@@ -119,6 +141,16 @@ struct SpeedSummary : Part {
 struct Plateau : Part {
   double t_begin = nan, t_end = nan;  ///< samples with t_begin <= t < t_end
   SeriesStats stats;
+  TrendResult trend;  ///< a plateau only when trend.verdict is stationary
+  [[nodiscard]] bool stationary() const { return available && trend.verdict == Trend::stationary; }
+};
+
+/// Presence of the geometric detector's cluster over the snapshots from
+/// t_from: episodes, each dissolved or censored at the last snapshot.
+struct ClusterEpisodes : Part {
+  std::vector<Episode> episodes;
+  std::size_t dissolved = 0;
+  std::size_t longest_frames = 0;
 };
 
 struct EnergySummary {
@@ -137,6 +169,7 @@ struct RunSummary {
   ClusterGeometry cluster;
   SpeedSummary speed;
   EnergySummary energy;
+  ClusterEpisodes cluster_episodes;
 };
 
 /// What the figures need beyond the summary.
@@ -169,6 +202,7 @@ struct RunReport {
 struct EnsembleSummary : Part {
   std::size_t runs = 0;
   std::size_t accelerated = 0, static_ = 0, uniform = 0, unknown = 0, clustered = 0;
+  std::size_t transient = 0, undecided = 0, flagged = 0;
   double confidence = 0.95;
   /// Uniform-flow lifetimes of the runs that enter (state uniform, onset assessed):
   /// t_onset (event) or t_end (censored), from t = 0.
@@ -179,6 +213,13 @@ struct EnsembleSummary : Part {
   KaplanMeier survival;
   MedianLifetime median;
   ExponentialFit exponential;
+  /// Clusters until they dissolve: every episode of every run, from its first
+  /// snapshot to the first snapshot without it (censored at the last one).
+  Part cluster_life;
+  std::vector<double> cluster_times;
+  std::vector<int> cluster_observed;
+  KaplanMeier cluster_survival;
+  MedianLifetime cluster_median;
 };
 [[nodiscard]] EnsembleSummary analyze_ensemble(std::span<const RunSummary> runs, double confidence = 0.95);
 

@@ -120,12 +120,23 @@ void part(JsonWriter& w, const Part& p) {
   else w.field("missing", p.missing);
 }
 
+void trend(JsonWriter& w, const TrendResult& t) {
+  w.key("trend").begin_object();
+  w.field("verdict", to_string(t.verdict)).field("why", t.why).field("slope", t.slope);
+  w.field("slope_error", t.slope_error).field("p_value", t.p_value).field("dof", t.dof);
+  w.field("change", t.change).field("change_bound", t.change_bound).field("blocks", t.blocks);
+  w.field("block_length", t.block_length).field("tau_int", t.tau_int);
+  w.end_object();
+}
+
 void stats(JsonWriter& w, std::string_view name, const Plateau& p) {
   w.key(name).begin_object();
   part(w, p);
   w.field("t_begin", p.t_begin).field("t_end", p.t_end);  // t_end null: to the end of the run
   w.field("samples", p.stats.n).field("mean", p.stats.mean).field("standard_error", p.stats.standard_error);
   w.field("sd", p.stats.stddev).field("tau_int", p.stats.tau_int).field("n_eff", p.stats.n_eff);
+  w.field("stationary", p.stationary());
+  trend(w, p.trend);
   w.end_object();
 }
 
@@ -137,6 +148,10 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.field("n", s.n).field("n_s", s.n_s).field("L", s.L).field("rho", s.rho).field("sin_theta", s.sin_theta);
   w.field("t_end", s.t_end).field("t_reached", s.t_reached).field("completed", s.completed);
   w.field("end", s.end).field("failed", s.end == "failed").field("failure", s.failure);
+  w.field("good_run", s.flags.empty());
+  w.key("flags").begin_array();
+  for (const std::string& f : s.flags) w.value(f);
+  w.end_array();
   w.end_object();
   w.key("options").begin_object().field("transient", r.transient).field("dt_flux", r.dt_flux).end_object();
 
@@ -146,6 +161,7 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.field("state", f.state).field("why", f.why).field("final_mean_E", f.final_mean_E);
   w.field("max_mean_E", f.max_mean_E).field("growing", f.growing);
   w.field("static_below", f.static_below).field("accelerated_above", f.accelerated_above);
+  trend(w, f.trend);
   w.end_object();
 
   const ClusteringVerdict& c = r.clustering;
@@ -153,7 +169,7 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   part(w, c);
   w.field("clustered", c.clustered).field("flux_line", c.flux_line).field("geometric", c.geometric).field("p_red", c.p_red).field("p_red_chi_square", c.p_red_chi_square);
   w.field("p_white", c.p_white).field("alpha", c.alpha).field("period", c.period).field("v_c", c.v_c);
-  w.field("t_begin", c.t_begin).field("bins", c.bins);
+  w.field("t_begin", c.t_begin).field("bins", c.bins).field("episode", c.episode);
   w.end_object();
 
   const FluxSummary& fl = r.flux;
@@ -170,6 +186,19 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.field("t_onset", on.t_onset).field("t_detect", on.t_detect);
   w.field("t_end", on.t_end).field("reference_begin", on.reference_begin).field("reference_end", on.reference_end);
   w.field("window", on.window).field("threshold", on.threshold);
+  w.field("p_value", on.p_value).field("alpha", on.alpha).field("phi", on.phi);
+  w.end_object();
+
+  const ClusterEpisodes& ce = r.cluster_episodes;
+  w.key("cluster_episodes").begin_object();
+  part(w, ce);
+  w.field("dissolved", ce.dissolved).field("longest_frames", ce.longest_frames);
+  w.key("episodes").begin_array();
+  for (const Episode& e : ce.episodes) {
+    w.begin_object().field("birth", e.birth).field("end", e.end).field("dissolved", e.dissolved);
+    w.field("from_start", e.from_start).field("frames", e.frames).end_object();
+  }
+  w.end_array();
   w.end_object();
 
   const ClusterGeometry& cg = r.cluster;
@@ -221,6 +250,7 @@ std::string report_json(std::span<const RunSummary> runs, const EnsembleSummary*
     part(w, *e);
     w.field("runs", e->runs).field("accelerated", e->accelerated).field("static", e->static_);
     w.field("uniform", e->uniform).field("unknown", e->unknown).field("clustered", e->clustered);
+    w.field("transient", e->transient).field("undecided", e->undecided).field("flagged", e->flagged);
     w.field("confidence", e->confidence);
     array(w, "paths", e->names);
     array(w, "lifetimes", e->times);
@@ -242,6 +272,20 @@ std::string report_json(std::span<const RunSummary> runs, const EnsembleSummary*
     w.field("events", e->exponential.events).field("exposure", e->exponential.exposure);
     w.field("mean", e->available ? e->exponential.mean : nan).field("lower", e->available ? e->exponential.mean_lower : nan);
     w.field("upper", e->available ? e->exponential.mean_upper : nan).end_object();
+    w.key("cluster_lifetimes").begin_object();
+    part(w, e->cluster_life);
+    array(w, "lifetimes", e->cluster_times);
+    array(w, "observed", e->cluster_observed);
+    w.key("kaplan_meier").begin_object();
+    array(w, "time", e->cluster_survival.time);
+    array(w, "survival", e->cluster_survival.survival);
+    array(w, "lower", e->cluster_survival.lower);
+    array(w, "upper", e->cluster_survival.upper);
+    w.end_object();
+    w.field("median", e->cluster_life.available ? e->cluster_median.median : nan);
+    w.field("median_lower", e->cluster_life.available ? e->cluster_median.lower : nan);
+    w.field("median_upper", e->cluster_life.available ? e->cluster_median.upper : nan);
+    w.end_object();
     w.end_object();
   }
   w.end_object();

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "libsim/core/errors.hpp"
+#include "libsim/core/format.hpp"
 #include "libsim/io/run_file.hpp"
 
 namespace granflow::analysis::report {
@@ -23,8 +24,37 @@ double scene_number(const sim::RunData& d, const std::string& key, double fallba
 
 }  // namespace
 
-RunInput read_run(const std::string& path) {
-  sim::RunData d = sim::read_run_file(path);
+void check_run_geometry(const sim::RunData& d) {
+  // The base of n_s glued disks 2 epsilon apart fixes L: a file whose L
+  // disagrees was not written by this scene, and every length and rate
+  // derived from it (rho, v_c = L / T) would be wrong.
+  const double n_s = scene_number(d, "scene.n_s", 0.0);
+  const double eps = scene_number(d, "model.epsilon", RunInput::nan);
+  if (n_s > 0.0 && std::isfinite(eps)) {
+    const double expect_L = n_s * (1.0 + 2.0 * eps);
+    if (!(std::fabs(d.L - expect_L) <= 1e-9 * expect_L))
+      throw sim::InputError("'" + d.path + "': L = " + sim::format_number(d.L) + " is not (1 + 2 epsilon) n_s = " +
+                            sim::format_number(expect_L) + " (n_s = " + sim::format_number(n_s) +
+                            ", epsilon = " + sim::format_number(eps) + "): inconsistent run file");
+  }
+}
+
+std::vector<std::string> run_flags(const sim::RunData& d) {
+  std::vector<std::string> f;
+  if (d.completed) return f;
+  if (d.end == "failed")
+    f.push_back("FAILED RUN" + (d.failure.empty() ? std::string() : ": " + d.failure) +
+                " (analysed up to its last finite sample)");
+  else if (d.end.rfind("stopped", 0) != 0)
+    f.push_back("INCOMPLETE RUN: it ended as '" + d.end +
+                "' (still running, or killed); everything here is about the part written so far");
+  return f;
+}
+
+RunInput read_run(const std::string& path) { return run_input(sim::read_run_file(path)); }
+
+RunInput run_input(sim::RunData d) {
+  const std::string path = d.path;
   auto damaged = [&](const std::string& what) { return sim::InputError("'" + path + "': " + what + " (damaged run file)"); };
   RunInput r;
   r.path = path;
@@ -40,6 +70,8 @@ RunInput read_run(const std::string& path) {
   r.end = d.end;
   r.failure = d.failure;
   if (!(r.L > 0.0) || r.n < 1) throw damaged("L or n is not positive");
+  check_run_geometry(d);
+  r.flags = run_flags(d);
 
   r.energy_time = std::move(d.energy_time);
   r.mean_E = std::move(d.mean_E);
@@ -62,12 +94,23 @@ RunInput read_run(const std::string& path) {
 
   r.flux_x = d.flux_x;
   r.crossing_time = std::move(d.crossing_time);
+  if (d.crossing_direction.size() != r.crossing_time.size() || d.crossing_particle.size() != r.crossing_time.size())
+    throw damaged("crossing times, particles and directions differ in length");
+  // Checked on the stored 64-bit values: narrowing first would turn 2^32 + 1 into 1.
+  for (std::size_t i = 0; i < r.crossing_time.size(); ++i) {
+    const std::string which = "crossing " + std::to_string(i) + " (t = " + sim::format_number(r.crossing_time[i]) + ")";
+    if (!std::isfinite(r.crossing_time[i])) throw damaged(which + " has a non-finite time");
+    if (i > 0 && r.crossing_time[i] < r.crossing_time[i - 1])
+      throw damaged(which + " comes before crossing " + std::to_string(i - 1) + " (t = " +
+                    sim::format_number(r.crossing_time[i - 1]) + "): crossing times are not sorted");
+    if (d.crossing_direction[i] != 1 && d.crossing_direction[i] != -1)
+      throw damaged(which + " has direction " + std::to_string(d.crossing_direction[i]) + ", not +1 or -1");
+    if (d.crossing_particle[i] < 1 || d.crossing_particle[i] > r.n)
+      throw damaged(which + " names particle " + std::to_string(d.crossing_particle[i]) + ", not one of 1.." +
+                    std::to_string(r.n));
+  }
   r.crossing_particle.assign(d.crossing_particle.begin(), d.crossing_particle.end());
   r.crossing_direction.assign(d.crossing_direction.begin(), d.crossing_direction.end());
-  if (r.crossing_direction.size() != r.crossing_time.size()) throw damaged("crossing directions and times differ in length");
-  for (std::size_t i = 0; i < r.crossing_time.size(); ++i)
-    if (!std::isfinite(r.crossing_time[i]) || (r.crossing_direction[i] != 1 && r.crossing_direction[i] != -1))
-      throw damaged("crossing " + std::to_string(i) + " has a bad time or direction");
   if (!r.crossing_time.empty()) r.t_reached = std::max(r.t_reached, r.crossing_time.back());
 
   r.snapshot_time = std::move(d.snapshot_time);

@@ -29,6 +29,9 @@ struct RunInput {
   bool completed = false;
   std::string end;      ///< completed | stopped: ... | failed | running
   std::string failure;  ///< why a failed run failed
+  /// What makes this not a good, finished run (incomplete, failed): shown in
+  /// every output, never dropped.
+  std::vector<std::string> flags;
   // mean E(t).
   std::vector<double> energy_time, mean_E;
   // One tracked particle's E_i(t) on energy_time (E_1 when particle 1 is tracked); 0: none.

@@ -26,11 +26,26 @@ void line(std::string& out, const char* label, const std::string& text) {
   out += '\n';
 }
 
+// A window mean is only called a plateau when its trend test says
+// stationary; otherwise the same numbers are shown as what they are.
 std::string plateau(const Plateau& p, bool with_sd) {
   if (!p.available) return missing(p);
-  std::string s = g(p.stats.mean) + " +- " + g(p.stats.standard_error, 2);
+  const TrendResult& tr = p.trend;
+  std::string s;
+  switch (tr.verdict) {
+    case Trend::stationary: s = "plateau "; break;
+    case Trend::rising: s = "transient (still rising): mean "; break;
+    case Trend::falling: s = "transient (still falling): mean "; break;
+    case Trend::undecided: s = "undecided (no plateau verdict): mean "; break;
+  }
+  s += g(p.stats.mean) + " +- " + g(p.stats.standard_error, 2);
   if (with_sd) s += ", sd " + g(p.stats.stddev);
   s += " (t = " + g(p.t_begin, 6) + " .. " + (std::isinf(p.t_end) ? std::string("end") : g(p.t_end, 6)) + ")";
+  if (std::isfinite(tr.slope))
+    s += ", trend " + g(tr.slope, 3) + " +- " + g(tr.slope_error, 2) + " per unit t (p = " + g(tr.p_value, 2) +
+         ", change " + g(tr.change, 3) + ")";
+  else if (tr.verdict == Trend::undecided)
+    s += ", " + tr.why;
   return s;
 }
 
@@ -39,6 +54,7 @@ std::string plateau(const Plateau& p, bool with_sd) {
 std::string format_run(const RunSummary& r) {
   std::string out = "== " + r.scene.name + " (" + r.scene.path + ")\n";
   const SceneSummary& sc = r.scene;
+  for (const std::string& flag : sc.flags) line(out, "WARNING", flag);
   std::string ended = sc.end == "running" ? std::string("not finished (running, or killed)") : sc.end;
   if (!sc.failure.empty()) ended += ": " + sc.failure;
   line(out, "scene", "n = " + std::to_string(sc.n) + ", L = " + g(sc.L, 6) + ", rho = " + g(sc.rho) +
@@ -51,10 +67,13 @@ std::string format_run(const RunSummary& r) {
                                 : missing(f));
 
   const ClusteringVerdict& c = r.clustering;
-  const std::string by_geometry = c.geometric && !c.flux_line
-                                      ? "a cluster in " + std::to_string(r.cluster.found) + " of " +
-                                            std::to_string(r.cluster.snapshots) + " snapshots after the onset; "
-                                      : "";
+  std::string by_geometry = c.geometric && !c.flux_line
+                                ? "a cluster in " + std::to_string(r.cluster.found) + " of " +
+                                      std::to_string(r.cluster.snapshots) + " snapshots after the onset; "
+                                : "";
+  if (c.episode && !c.geometric && !c.flux_line)
+    by_geometry = "a cluster episode of " + std::to_string(r.cluster_episodes.longest_frames) +
+                  " snapshots after the onset; ";
   line(out, "clustered", c.available ? std::string(c.clustered ? "yes" : "no") + ": " + by_geometry + "red-noise p = " +
                                            g(c.p_red, 3) + (c.flux_line ? " <= " : " > ") + "alpha = " + g(c.alpha) +
                                            " (flux from t = " + g(c.t_begin, 6) + ", " + std::to_string(c.bins) +
@@ -76,7 +95,9 @@ std::string format_run(const RunSummary& r) {
   else if (on.censored) onset = "stayed uniform to the end (censored at t = " + g(on.t_end, 6) + ")";
   else onset = "t = " + g(on.t_onset, 6) + " (confirmed at t = " + g(on.t_detect, 6) + ")";
   if (on.available)
-    onset += "; reference t = " + g(on.reference_begin, 6) + " .. " + g(on.reference_end, 6);
+    onset += "; reference t = " + g(on.reference_begin, 6) + " .. " + g(on.reference_end, 6) + "; p = " +
+             g(on.p_value, 3) + (on.censored ? " > " : " <= ") + "alpha = " + g(on.alpha) +
+             " against AR(1) red noise (phi = " + g(on.phi, 3) + ")";
   line(out, "onset", onset);
 
   line(out, "period", c.available ? "T = " + g(c.period) + ", v_c = L/T = " + g(c.v_c) +
@@ -110,6 +131,21 @@ std::string format_run(const RunSummary& r) {
     line(out, "speed", missing(sp));
   }
 
+  const ClusterEpisodes& ce = r.cluster_episodes;
+  if (ce.available) {
+    std::string e = std::to_string(ce.episodes.size()) + " episode" + (ce.episodes.size() == 1 ? "" : "s") + " (" +
+                    std::to_string(ce.dissolved) + " dissolved)";
+    for (std::size_t i = 0; i < ce.episodes.size() && i < 6; ++i) {
+      const Episode& ep = ce.episodes[i];
+      e += std::string(i ? "; " : ": ") + "t = " + g(ep.birth, 6) + " .. " + g(ep.end, 6) +
+           (ep.dissolved ? " dissolved" : " still there at the end");
+    }
+    if (ce.episodes.size() > 6) e += "; ...";
+    line(out, "episodes", e);
+  } else {
+    line(out, "episodes", missing(ce));
+  }
+
   // Before and after onset; one plateau when there was none.
   const EnergySummary& en = r.energy;
   const bool split = on.available && !on.censored;
@@ -119,8 +155,8 @@ std::string format_run(const RunSummary& r) {
     line(out, tracked.c_str(), "before onset " + plateau(en.tracked_before, true) + "; after " +
                                    plateau(en.tracked_after, true));
   } else {
-    line(out, "mean E", "plateau " + plateau(en.before, false) + "; no onset");
-    line(out, tracked.c_str(), "plateau " + plateau(en.tracked_before, true) + "; no onset");
+    line(out, "mean E", plateau(en.before, false) + "; no onset");
+    line(out, tracked.c_str(), plateau(en.tracked_before, true) + "; no onset");
   }
   return out;
 }
@@ -129,7 +165,10 @@ std::string format_ensemble(const EnsembleSummary& e) {
   std::string out = "== ensemble of " + std::to_string(e.runs) + " runs: " + std::to_string(e.uniform) +
                     " uniform, " + std::to_string(e.accelerated) + " accelerated, " + std::to_string(e.static_) +
                     " static";
+  if (e.transient) out += ", " + std::to_string(e.transient) + " transient";
+  if (e.undecided) out += ", " + std::to_string(e.undecided) + " undecided";
   if (e.unknown) out += ", " + std::to_string(e.unknown) + " unknown";
+  if (e.flagged) out += " (" + std::to_string(e.flagged) + " flagged: incomplete or failed)";
   out += "; " + std::to_string(e.clustered) + " clustered\n";
   const std::string conf = g(100.0 * e.confidence) + "%";
   if (!e.available) {
@@ -153,6 +192,17 @@ std::string format_ensemble(const EnsembleSummary& e) {
                             ", Brookmeyer-Crowley)");
     line(out, "exp. MLE", "mean " + g(e.exponential.mean, 6) + " [" + g(e.exponential.mean_lower, 6) + ", " +
                               g(e.exponential.mean_upper, 6) + "] (" + conf + ")");
+  }
+  if (e.cluster_life.available) {
+    std::size_t ends = 0;
+    for (int o : e.cluster_observed) ends += o != 0;
+    line(out, "clusters", std::to_string(e.cluster_times.size()) + " episodes: " + std::to_string(ends) +
+                              " dissolved, " + std::to_string(e.cluster_times.size() - ends) +
+                              " censored; median lifetime " +
+                              (std::isinf(e.cluster_median.median) ? std::string("not reached")
+                                                                    : g(e.cluster_median.median, 6)) +
+                              " [" + g(e.cluster_median.lower, 6) + ", " + g(e.cluster_median.upper, 6) + "] (" +
+                              conf + ", Kaplan-Meier)");
   }
   for (const std::string& x : e.excluded) line(out, "excluded", x);
   return out;

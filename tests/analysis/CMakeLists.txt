@@ -7,9 +7,11 @@ add_executable(test_analysis
   test_detection.cpp
   test_onset.cpp
   test_lifetimes.cpp
+  test_episodes.cpp
   test_clusters.cpp
   test_fits.cpp
   test_energy.cpp
+  test_trend.cpp
   test_rng.cpp
 )
 target_link_libraries(test_analysis PRIVATE granflow::analysis GTest::gtest_main)
@@ -25,5 +27,9 @@ if(TARGET granflow_report)
   target_compile_definitions(test_analyze_run PRIVATE GRANFLOW_BIN="$<TARGET_FILE:granflow>")
   add_dependencies(test_analyze_run granflow)
   add_test(NAME analysis.analyze_run COMMAND test_analyze_run)
+  # What analyze refuses and flags, on run data built in the test (no files).
+  add_executable(test_run_input test_run_input.cpp)
+  target_link_libraries(test_run_input PRIVATE granflow::report granflow::sim GTest::gtest_main)
+  gtest_discover_tests(test_run_input TEST_PREFIX "analysis." PROPERTIES TIMEOUT 60)
   set_tests_properties(analysis.analyze_run PROPERTIES TIMEOUT 120)
 endif()

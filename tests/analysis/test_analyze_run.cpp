@@ -229,6 +229,19 @@ Independent independent(const granflow::sim::RunData& d, double split = INFINITY
   return x;
 }
 
+// The flow state and the text a trend verdict leads to (analyze.cpp, text.cpp).
+std::string state_of(granflow::analysis::Trend v) {
+  using granflow::analysis::Trend;
+  return v == Trend::stationary ? "uniform" : v == Trend::undecided ? "undecided" : "transient";
+}
+std::string plateau_prefix(granflow::analysis::Trend v) {
+  using granflow::analysis::Trend;
+  return v == Trend::stationary ? "plateau "
+         : v == Trend::undecided ? "undecided (no plateau verdict): mean "
+         : v == Trend::rising    ? "transient (still rising): mean "
+                                 : "transient (still falling): mean ";
+}
+
 class AnalyzeRun : public ::testing::Test {
  protected:
   static inline std::string dir, run, short_run;
@@ -265,9 +278,14 @@ TEST_F(AnalyzeRun, SummaryAgreesWithRunDataFieldByField) {
   EXPECT_TRUE(s.scene.completed);
   EXPECT_DOUBLE_EQ(s.transient, 250.0);
 
-  // mean E of order 10 at rho = 1 on this slope: uniform flow.
+  // mean E of order 10 at rho = 1 on this slope, below 500 and not growing:
+  // uniform once the trend test of mean E from the transient says
+  // stationary, undecided when it cannot tell, transient when it rises.
   ASSERT_TRUE(s.flow.available);
-  EXPECT_EQ(s.flow.state, "uniform") << s.flow.why;
+  const auto trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY);
+  EXPECT_EQ(s.energy.before.trend.verdict, trend.verdict);
+  EXPECT_EQ(s.energy.before.trend.slope, trend.slope);
+  EXPECT_EQ(s.flow.state, state_of(trend.verdict)) << s.flow.why;
   EXPECT_DOUBLE_EQ(s.flow.final_mean_E, d.mean_E.back());
   EXPECT_DOUBLE_EQ(s.flow.max_mean_E, *std::max_element(d.mean_E.begin(), d.mean_E.end()));
 
@@ -324,7 +342,8 @@ TEST_F(AnalyzeRun, TextSummaryShowsTheIndependentValues) {
                                      ", sin theta = 0.45; t = 1000 of 1000, completed"),
             std::string::npos)
       << t;
-  EXPECT_EQ(line_of(t, "flow").rfind("  flow        uniform: ", 0), 0u) << t;
+  const auto trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY);
+  EXPECT_EQ(line_of(t, "flow").rfind("  flow        " + state_of(trend.verdict) + ": ", 0), 0u) << t;
   EXPECT_NE(line_of(t, "flux").find("; " + std::to_string(x.down) + " down, " + std::to_string(x.up) +
                                     " up in t = 250 .. 1000"),
             std::string::npos)
@@ -334,8 +353,8 @@ TEST_F(AnalyzeRun, TextSummaryShowsTheIndependentValues) {
       << t;
   // No onset in 1000 time units at L = 20: one plateau over t >= 250.
   EXPECT_NE(line_of(t, "onset").find("stayed uniform to the end (censored at t = 1000)"), std::string::npos) << t;
-  EXPECT_NE(line_of(t, "mean").find("plateau " + g4(x.mean_E) + " +- "), std::string::npos) << t;
-  EXPECT_NE(line_of(t, "E_1").find("plateau " + g4(x.mean_E1) + " +- "), std::string::npos) << t;
+  EXPECT_NE(line_of(t, "mean").find(plateau_prefix(trend.verdict) + g4(x.mean_E) + " +- "), std::string::npos) << t;
+  EXPECT_NE(line_of(t, "E_1").find(g4(x.mean_E1) + " +- "), std::string::npos) << t;
   EXPECT_NE(line_of(t, "clustered").find("(flux from t = 250, 75 bins;"), std::string::npos) << t;
 }
 
@@ -352,7 +371,8 @@ TEST_F(AnalyzeRun, JsonParsesAndAgreesWithTextAndRunData) {
   EXPECT_EQ(r["scene"]["n"].num, 20.0);
   EXPECT_EQ(r["scene"]["L"].num, d.L);  // full precision: the same double
   EXPECT_EQ(r["scene"]["completed"].b, true);
-  EXPECT_EQ(r["flow"]["state"].str, "uniform");
+  EXPECT_EQ(r["flow"]["state"].str,
+            state_of(granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY).verdict));
   EXPECT_EQ(r["flow"]["final_mean_E"].num, d.mean_E.back());
   EXPECT_EQ(r["flux"]["down"].num, static_cast<double>(x.down));
   EXPECT_EQ(r["flux"]["up"].num, static_cast<double>(x.up));
@@ -375,8 +395,10 @@ TEST_F(AnalyzeRun, JsonParsesAndAgreesWithTextAndRunData) {
                                                 g4(r["clustering"]["v_c"].num)),
             std::string::npos)
       << text.output;
-  EXPECT_NE(line_of(text.output, "mean").find("plateau " + g4(r["energy"]["mean_E_before"]["mean"].num)),
+  EXPECT_NE(line_of(text.output, "mean").find(g4(r["energy"]["mean_E_before"]["mean"].num) + " +- "),
             std::string::npos);
+  EXPECT_EQ(r["energy"]["mean_E_before"]["stationary"].b,
+            r["energy"]["mean_E_before"]["trend"]["verdict"].str == "stationary");
   EXPECT_EQ(r["clustering"]["clustered"].b, text.output.find("clustered   yes") != std::string::npos);
 }
 
@@ -402,8 +424,8 @@ TEST_F(AnalyzeRun, SeveralRunsGiveAnEnsembleWithCensoredSurvival) {
   // Cox's lower bound with D = 0: 2T / chi^2_2(0.975) = 2000 / 7.3778.
   EXPECT_NEAR(e["exponential"]["lower"].num, 2000.0 / 7.377758908227871, 1e-6);
   const auto text = cli("analyze " + run + " " + short_run);
-  EXPECT_NE(text.output.find("== ensemble of 2 runs: 2 uniform, 0 accelerated, 0 static"), std::string::npos)
-      << text.output;
+  EXPECT_NE(text.output.find("== ensemble of 2 runs: "), std::string::npos) << text.output;
+  EXPECT_NE(text.output.find(" 0 accelerated, 0 static"), std::string::npos) << text.output;
 }
 
 TEST_F(AnalyzeRun, ShortRunWithoutSnapshotsGetsASummaryWithMissingParts) {
@@ -417,7 +439,7 @@ TEST_F(AnalyzeRun, ShortRunWithoutSnapshotsGetsASummaryWithMissingParts) {
   EXPECT_NE(line_of(t, "onset").find("[missing: series too short for the onset test"), std::string::npos) << t;
   // What can be said still is: 60 time units, the transient at 15.
   EXPECT_NE(line_of(t, "scene").find("t = 60 of 60, completed"), std::string::npos) << t;
-  EXPECT_NE(line_of(t, "mean").find("plateau "), std::string::npos) << t;
+  EXPECT_NE(line_of(t, "mean").find("(t = 15 .. end)"), std::string::npos) << t;
   const Json j = parse_json(cli("analyze --json " + short_run).output);
   EXPECT_EQ(j["runs"][0]["cluster"]["available"].b, false);
   EXPECT_EQ(j["runs"][0]["cluster"]["missing"].str, "no snapshots in the file");

@@ -1,7 +1,10 @@
-// Onset of clustering: a variance jump at a known time in a synthetic flux.
+// Onset of clustering: false alarms on uniform flux (white and red), power
+// and location on synthetic onsets, against the AR(1) surrogate null.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "libanalysis/onset/onset.hpp"
@@ -10,14 +13,15 @@
 namespace ga = granflow::analysis;
 
 namespace {
-// Flux in bins of dt = 10 from t = 0 to 5000: Gaussian, mean 50, sd 5
-// (uniform flow) before t_jump, sd `after` from then on.
-std::vector<double> flux_with_jump(ga::Rng& rng, double t_jump, double after) {
-  std::vector<double> x(500);
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    const double t = 10.0 * static_cast<double>(k);
-    x[k] = 50.0 + (t < t_jump ? 5.0 : after) * rng.normal();
-  }
+// Flux in bins of dt = 10 from t = 0 to 5000 (500 bins): mean 50 and sd 5 in
+// uniform flow, white (phi = 0) or red (AR(1) with coefficient phi); from
+// t_jump on, white noise of sd `extra` is added (the clustered flux's
+// fluctuations that uniform flow does not have).
+constexpr double red_phi = 0.97530991202833262;  // exp(-1/40): correlation time 40 bins
+std::vector<double> flux(ga::Rng& rng, double phi, double t_jump, double extra) {
+  std::vector<double> x = ga::test::ar1_series(rng, 500, phi, 25.0, 50.0);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (10.0 * static_cast<double>(k) >= t_jump) x[k] += extra * rng.normal();
   return x;
 }
 ga::OnsetOptions options() {
@@ -27,18 +31,63 @@ ga::OnsetOptions options() {
   o.window = 200.0;
   return o;
 }
+unsigned false_alarms(double phi, double alpha, std::size_t surrogates, unsigned series, std::uint64_t base) {
+  auto o = options();
+  o.alpha = alpha;
+  o.surrogates = surrogates;
+  unsigned fired = 0;
+  for (unsigned i = 0; i < series; ++i) {
+    ga::Rng rng(ga::derive_seed(base, i));
+    const auto r = ga::detect_onset(flux(rng, phi, 1e9, 0.0), 0.0, 10.0, o);
+    fired += !r.censored;
+    if (r.censored) {
+      EXPECT_TRUE(std::isnan(r.t_onset));
+    }
+  }
+  return fired;
+}
 }  // namespace
 
-TEST(Onset, VarianceJumpLocated) {
-  // Jump at t = 2000 from sd 5 to sd 15 (variance x9). Located within 5 bins
-  // in at least 90% of 100 series, never further than one window; detection
-  // confirmed after the jump and within 3 windows of it.
+// The case: red noise of correlation time 40 bins. With the F test on
+// raw bins 7 of 20 such series fired; here the count must sit in the
+// binomial band of the nominal alpha (99.9%).
+TEST(Onset, FalseAlarmRateOnRedNoiseIsNominal) {
+  const unsigned n = 600;
+  const unsigned fired = false_alarms(red_phi, 0.05, 99, n, 11);
+  const auto band = ga::test::binomial_band(0.05, n);
+  EXPECT_GE(fired, band.lo);
+  EXPECT_LE(fired, band.hi);
+  std::printf("[measured] red noise, alpha 0.05: %u of %u fired (band [%u, %u])\n", fired, n, band.lo, band.hi);
+}
+
+TEST(Onset, FalseAlarmRateOnWhiteNoiseIsNominal) {
+  const unsigned n = 600;
+  const unsigned fired = false_alarms(0.0, 0.05, 99, n, 12);
+  const auto band = ga::test::binomial_band(0.05, n);
+  EXPECT_GE(fired, band.lo);
+  EXPECT_LE(fired, band.hi);
+  std::printf("[measured] white noise, alpha 0.05: %u of %u fired (band [%u, %u])\n", fired, n, band.lo, band.hi);
+}
+
+TEST(Onset, FalseAlarmRateAtDefaultAlpha) {
+  const unsigned n = 400;
+  const unsigned fired = false_alarms(red_phi, ga::OnsetOptions{}.alpha, ga::OnsetOptions{}.surrogates, n, 13);
+  const auto band = ga::test::binomial_band(ga::OnsetOptions{}.alpha, n);
+  EXPECT_GE(fired, band.lo);
+  EXPECT_LE(fired, band.hi);
+  std::printf("[measured] red noise, default alpha: %u of %u fired (band [%u, %u])\n", fired, n, band.lo, band.hi);
+}
+
+TEST(Onset, VarianceJumpOnWhiteNoiseLocated) {
+  // sd 5 -> sqrt(5^2 + 14^2) ~ 15 at t = 2000. Every series detected; located
+  // within 5 bins in at least 90 of 100, never further than one window;
+  // detection confirmed after the jump and within 3 windows of it.
   unsigned close = 0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     ga::Rng rng(seed);
-    const auto x = flux_with_jump(rng, 2000.0, 15.0);
-    const auto r = ga::detect_onset(x, 0.0, 10.0, options());
+    const auto r = ga::detect_onset(flux(rng, 0.0, 2000.0, 14.0), 0.0, 10.0, options());
     ASSERT_FALSE(r.censored) << "seed " << seed;
+    EXPECT_LE(r.p_value, 0.01);
     EXPECT_LE(std::fabs(r.t_onset - 2000.0), 200.0) << "seed " << seed;
     close += std::fabs(r.t_onset - 2000.0) <= 50.0;
     EXPECT_GE(r.t_detect, 2000.0);
@@ -49,35 +98,47 @@ TEST(Onset, VarianceJumpLocated) {
     EXPECT_DOUBLE_EQ(life.time, r.t_onset - 300.0);
   }
   EXPECT_GE(close, 90u);
+  std::printf("[measured] white noise, sd 5 -> 15 at t = 2000: %u of 100 within 50\n", close);
 }
 
-TEST(Onset, UniformFlowIsCensored) {
-  unsigned censored = 0;
-  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
-    ga::Rng rng(5000 + seed);
-    const auto x = flux_with_jump(rng, 1e9, 5.0);
-    const auto r = ga::detect_onset(x, 0.0, 10.0, options());
-    censored += r.censored;
-    if (r.censored) {
-      EXPECT_TRUE(std::isnan(r.t_onset));
-      const auto life = ga::uniform_flow_lifetime(r, 300.0);
-      EXPECT_EQ(life.observed, 0);
-      EXPECT_DOUBLE_EQ(life.time, 4700.0);
-    }
+// Power on red uniform flux: added white noise of sd 2.5 (half the flux sd,
+// a quarter more raw variance; ~10 x the innovation variance the
+// prewhitening leaves). Detected in at least 95 of 100 series, located
+// within 5 bins in at least 90.
+TEST(Onset, SmallJumpOnRedNoiseDetectedAndLocated) {
+  unsigned found = 0, close = 0;
+  double worst = 0.0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    ga::Rng rng(ga::derive_seed(77, seed));
+    const auto r = ga::detect_onset(flux(rng, red_phi, 2000.0, 2.5), 0.0, 10.0, options());
+    if (r.censored) continue;
+    ++found;
+    close += std::fabs(r.t_onset - 2000.0) <= 50.0;
+    worst = std::max(worst, std::fabs(r.t_onset - 2000.0));
+    EXPECT_GE(r.t_detect, 2000.0);
   }
-  EXPECT_GE(censored, 198u);
+  EXPECT_GE(found, 95u);
+  EXPECT_GE(close, 90u);
+  std::printf("[measured] red noise + white sd 2.5 at t = 2000: %u of 100 detected, %u within 50, worst %g\n", found,
+              close, worst);
 }
 
-TEST(Onset, ThresholdFromFQuantileAndFloor) {
+TEST(Onset, ThresholdFloorAndCurve) {
   ga::Rng rng(9);
-  const auto x = flux_with_jump(rng, 1e9, 5.0);
+  const auto x = flux(rng, 0.0, 1e9, 0.0);
   auto o = options();
   const auto r = ga::detect_onset(x, 0.0, 10.0, o);
-  // F(19, 69) upper 1e-3 quantile is about 2.6, above the floor of 2.
-  EXPECT_GT(r.threshold, 2.3);
-  EXPECT_LT(r.threshold, 2.9);
-  o.min_ratio = 4.0;
-  EXPECT_DOUBLE_EQ(ga::detect_onset(x, 0.0, 10.0, o).threshold, 4.0);
+  EXPECT_GT(r.threshold, 1.0);  // surrogate quantile of a persistent maximum of variance ratios
+  EXPECT_NEAR(r.phi, 0.0, 0.3);
+  o.min_ratio = 40.0;
+  EXPECT_DOUBLE_EQ(ga::detect_onset(x, 0.0, 10.0, o).threshold, 40.0);
   EXPECT_EQ(r.ratio.size(), r.window_end.size());
   EXPECT_DOUBLE_EQ(r.window_end.front(), 500.0);  // first window [300, 500)
+  // Same input, same answer (the surrogates are seeded by the data).
+  const auto again = ga::detect_onset(x, 0.0, 10.0, options());
+  EXPECT_EQ(again.p_value, r.p_value);
+  EXPECT_EQ(again.threshold, r.threshold);
+  o.alpha = 0.001;
+  o.surrogates = 99;
+  EXPECT_THROW((void)ga::detect_onset(x, 0.0, 10.0, o), std::invalid_argument);
 }

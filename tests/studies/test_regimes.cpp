@@ -136,3 +136,29 @@ TEST(RegimesStudy, ComparisonFlagsBoundariesThatDisagree) {
   RegimeBoundaries none;  // nothing seen on the grid
   for (const auto& c : compare_regimes(none, ref)) EXPECT_EQ(c.verdict, Verdict::not_measured) << c.id;
 }
+
+// The case: at sin theta = 0.3 with no threshold in reach (1e30) a
+// disk whose E grows a hundredfold by t_max was called "steady". The growth
+// test over the final window never calls it steady: accelerated where the
+// window holds 32 correlation times of E, else undecided at t_max (E of a
+// disk in long flights has a correlation time of ~30 here). The
+// threshold-only class stays beside it, and the two are counted as differing.
+TEST(RegimesStudy, GrowingWithoutThresholdIsNeverSteady) {
+  RegimesOptions o;
+  o.sin_theta = {0.30};
+  o.u0 = {3.0};
+  o.repeats = 3;
+  o.t_max = 1000.0;
+  o.accelerated_above = 1e30;
+  o.study.runner.quiet = true;
+  o.study.runner.jobs = 1;
+  const RegimesResult r = run_regimes(o);
+  ASSERT_EQ(r.runs.size(), 3u);
+  for (const auto& x : r.runs) {
+    EXPECT_EQ(x.threshold_outcome, Outcome::steady);
+    EXPECT_TRUE(x.outcome == Outcome::accelerated || x.outcome == Outcome::undecided) << x.growth;
+    EXPECT_GT(x.max_E, 1000.0);
+  }
+  EXPECT_EQ(r.points.at(0).steady, 0);
+  EXPECT_EQ(r.points.at(0).disagree, 3);
+}

@@ -1,0 +1,88 @@
+#pragma once
+// Is a sampled series (mean E(t), one disk's E(t)) stationary, or still
+// rising or falling? A plateau is only a plateau once a trend test says so:
+// a window mean of a series that still grows is the mean of a transient.
+
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <string>
+
+namespace granflow::analysis {
+
+enum class Trend {
+  stationary,  ///< no significant slope, and the change it could hide is within tolerance
+  rising,      ///< slope > 0 at alpha
+  falling,     ///< slope < 0 at alpha
+  undecided,   ///< no significant slope, but too imprecise to call stationary, or too short
+};
+[[nodiscard]] std::string to_string(Trend t);
+
+struct TrendOptions {
+  double alpha = 0.01;  ///< two-sided level of the slope test (and the equivalence bound)
+  /// Block length in units of the integrated autocorrelation time of the
+  /// detrended series: block means that far apart are nearly independent
+  /// (lag-1 correlation about tau / (4 m) for AR(1)).
+  double block_taus = 4.0;
+  std::size_t min_blocks = 6;  ///< fewer blocks fit in the record: undecided (too short)
+  /// More data makes blocks longer rather than more numerous: short blocks
+  /// sized by an underestimated tau are correlated and make the test liberal.
+  std::size_t max_blocks = 10;
+  /// Stationary needs the change over the record, |slope| (t_end - t_begin),
+  /// bounded at 1 - alpha by tolerance |mean|.
+  double tolerance = 0.2;
+};
+
+struct TrendResult {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  Trend verdict = Trend::undecided;
+  std::string why;
+  std::size_t n = 0;             ///< samples
+  double t_begin = nan, t_end = nan;
+  double mean = nan;
+  double tau_int = nan;          ///< of the detrended series, in samples
+  std::size_t blocks = 0, block_length = 0;  ///< samples per block (the first n - blocks * length dropped)
+  double slope = nan, slope_error = nan;     ///< per unit t, from the block means
+  double dof = nan, t_statistic = nan, p_value = nan;
+  double change = nan, change_bound = nan;   ///< slope (t_end - t_begin), and its 1 - alpha upper bound in size
+};
+
+/// t evenly spaced and increasing, x finite. Slope: least squares line
+/// through the block means against the block centres (GSL gsl_fit_linear),
+/// its error from their scatter, Student t with blocks - 2 dof.
+[[nodiscard]] TrendResult trend_test(std::span<const double> t, std::span<const double> x,
+                                     const TrendOptions& options = {});
+
+/// The samples with t_begin <= t < t_end of (t, x).
+[[nodiscard]] TrendResult window_trend(std::span<const double> t, std::span<const double> x, double t_begin,
+                                       double t_end, const TrendOptions& options = {});
+
+/// Does a series keep growing (an accelerating disk, a flow heading for
+/// E > 500), has it settled, or is it neither yet?
+enum class Growth {
+  stationary,  ///< trend_test stationary over the record
+  growing,     ///< rising, and the block means not significantly concave (not levelling off)
+  slowing,     ///< rising, but the block means bend down at alpha (one-sided): a transient settling
+  falling,     ///< falling over the record
+  undecided,   ///< trend_test undecided
+};
+[[nodiscard]] std::string to_string(Growth g);
+
+struct GrowthResult {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  Growth verdict = Growth::undecided;
+  std::string why;
+  TrendResult whole;
+  /// c of a + b u + c u^2 through the block means, u = (t - middle) / half
+  /// the span (so c is the bend over the record in units of x), its error
+  /// from their scatter and the one-sided p of c < 0 (blocks - 3 dof).
+  double curvature = nan, curvature_error = nan, curvature_p = nan;
+};
+
+/// trend_test, and when it says rising, the curvature of the same block
+/// means: halves of the record would each need eight blocks of four
+/// correlation times, which a bouncing disk's E rarely gives.
+[[nodiscard]] GrowthResult growth_test(std::span<const double> t, std::span<const double> x,
+                                       const TrendOptions& options = {});
+
+}  // namespace granflow::analysis

@@ -1,0 +1,112 @@
+// What analyze refuses (exit 2 through sim::InputError) and what it flags in
+// every output, on run data built here.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+
+#include "libanalysis/report/analyze.hpp"
+#include "libanalysis/report/json.hpp"
+#include "libanalysis/report/read_run.hpp"
+#include "libanalysis/report/text.hpp"
+#include "libsim/core/errors.hpp"
+#include "libsim/io/run_file.hpp"
+
+namespace rep = granflow::analysis::report;
+using granflow::sim::InputError;
+using granflow::sim::RunData;
+
+namespace {
+// 20 disks on n_s = 20, epsilon = 0.001 (L = 20.04), mean E = 5 sampled to
+// t = 100, a crossing every 0.5 alternating between particles 1..20.
+RunData good() {
+  RunData d;
+  d.path = "made-up.h5";
+  d.scene = {{"scene.n_s", "20"}, {"model.epsilon", "0.001"}, {"scene.t_end", "100"}, {"scene.sin_theta", "0.45"}};
+  d.completed = true;
+  d.end = "completed";
+  d.L = 20.04;
+  d.n = 20;
+  for (int k = 0; k <= 100; ++k) {
+    d.energy_time.push_back(k);
+    d.mean_E.push_back(5.0 + 0.1 * ((k * 7) % 5));
+  }
+  for (int k = 1; k < 200; ++k) {
+    d.crossing_time.push_back(0.5 * k);
+    d.crossing_particle.push_back(1 + k % 20);
+    d.crossing_direction.push_back(1);
+  }
+  return d;
+}
+std::string refusal(RunData d) {
+  try {
+    (void)rep::run_input(std::move(d));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(RunInput, GoodRunHasNoFlags) {
+  const rep::RunInput in = rep::run_input(good());
+  EXPECT_TRUE(in.flags.empty());
+  const auto s = rep::analyze_run(in).summary;
+  EXPECT_EQ(rep::format_run(s).find("WARNING"), std::string::npos);
+  EXPECT_NE(rep::report_json(std::span(&s, 1), nullptr).find("\"good_run\": true"), std::string::npos);
+}
+
+TEST(RunInput, UnsortedCrossingsRefusedNamingThem) {
+  RunData d = good();
+  std::swap(d.crossing_time[10], d.crossing_time[11]);
+  const std::string m = refusal(d);
+  EXPECT_NE(m.find("crossing 11"), std::string::npos) << m;
+  EXPECT_NE(m.find("not sorted"), std::string::npos) << m;
+  EXPECT_NE(m.find("made-up.h5"), std::string::npos) << m;
+}
+
+TEST(RunInput, BadDirectionsAndParticlesRefused) {
+  RunData d = good();
+  d.crossing_direction[3] = 2;
+  EXPECT_NE(refusal(d).find("direction 2, not +1 or -1"), std::string::npos) << refusal(d);
+  d = good();
+  d.crossing_direction[3] = (std::int64_t{1} << 32) + 1;  // would narrow to 1
+  EXPECT_NE(refusal(d).find("direction 4294967297"), std::string::npos) << refusal(d);
+  d = good();
+  d.crossing_particle[5] = 0;
+  EXPECT_NE(refusal(d).find("particle 0, not one of 1..20"), std::string::npos) << refusal(d);
+  d = good();
+  d.crossing_particle.pop_back();
+  EXPECT_NE(refusal(d).find("differ in length"), std::string::npos) << refusal(d);
+}
+
+TEST(RunInput, LengthInconsistentWithBaseRefused) {
+  RunData d = good();
+  d.L = 20.5;
+  const std::string m = refusal(d);
+  EXPECT_NE(m.find("L = 20.5 is not (1 + 2 epsilon) n_s = 20.04"), std::string::npos) << m;
+  EXPECT_THROW(rep::check_run_geometry(d), InputError);
+}
+
+TEST(RunInput, IncompleteAndFailedRunsFlaggedInEveryOutput) {
+  for (const char* end : {"running", "failed"}) {
+    RunData d = good();
+    d.completed = false;
+    d.end = end;
+    if (std::string(end) == "failed") d.failure = "non-finite position of particle 3";
+    const rep::RunInput in = rep::run_input(d);
+    ASSERT_EQ(in.flags.size(), 1u) << end;
+    const auto s = rep::analyze_run(in).summary;
+    const std::string text = rep::format_run(s);
+    const std::string json = rep::report_json(std::span(&s, 1), nullptr);
+    const std::string want = std::string(end) == "failed" ? "FAILED RUN: non-finite position" : "INCOMPLETE RUN";
+    EXPECT_NE(text.find("WARNING     " + want), std::string::npos) << text;
+    EXPECT_NE(json.find("\"good_run\": false"), std::string::npos) << json;
+    EXPECT_NE(json.find(want), std::string::npos) << json;
+  }
+  // A run that stopped on its own criterion is a finished run.
+  RunData d = good();
+  d.completed = false;
+  d.end = "stopped: mean E above 500";
+  EXPECT_TRUE(rep::run_flags(d).empty());
+}
