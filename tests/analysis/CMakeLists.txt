@@ -15,6 +15,9 @@ add_executable(test_analysis
   test_rng.cpp
 )
 target_link_libraries(test_analysis PRIVATE granflow::analysis GTest::gtest_main)
+# The rates libanalysis/README.md quotes, on more realisations (not a test).
+add_executable(calibrate_analysis EXCLUDE_FROM_ALL calibrate.cpp)
+target_link_libraries(calibrate_analysis PRIVATE granflow::analysis)
 # The statistical tests run 1000 realisations each; ~60 s in all on one core.
 gtest_discover_tests(test_analysis PROPERTIES TIMEOUT 300)
 

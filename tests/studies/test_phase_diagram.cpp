@@ -48,6 +48,31 @@ TEST(PhaseDiagramStudy, MajorityRule) {
   EXPECT_EQ(phase_points({run("static"), run("static"), run("accelerated"), run("uniform"), run("static")})[0].cls, "static");
 }
 
+// The trend classes beside the paper's: a run that reached t_max below 500
+// while mean E still grew counts as uniform for the paper and accelerated
+// (or undecided) for the growth test; the point reports both and the runs
+// where they differ.
+TEST(PhaseDiagramStudy, TrendClassesBesideThePapers) {
+  auto run = [](const char* cls, const char* trend) {
+    PhaseRun r;
+    r.sin_theta = 0.45;
+    r.rho = 0.65;
+    r.cls = cls;
+    r.trend_cls = trend;
+    return r;
+  };
+  const auto p = phase_points({run("uniform", "accelerated"), run("uniform", "accelerated"), run("uniform", "uniform"),
+                               run("accelerated", "accelerated")})[0];
+  EXPECT_EQ(p.cls, "uniform");
+  EXPECT_EQ(p.trend_cls, "accelerated");
+  EXPECT_EQ(p.trend_accelerated, 3);
+  EXPECT_EQ(p.trend_uniform, 1);
+  EXPECT_EQ(p.disagree, 2);
+  const auto q = phase_points({run("uniform", "undecided"), run("uniform", "undecided"), run("uniform", "uniform")})[0];
+  EXPECT_EQ(q.trend_cls, "undecided");
+  EXPECT_EQ(q.disagree, 2);
+}
+
 TEST(PhaseDiagramStudy, ComparisonFlagsADiagramThatDisagrees) {
   const Reference ref = Reference::load();
   ASSERT_TRUE(ref.loaded()) << ref.problem();
