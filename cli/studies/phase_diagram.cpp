@@ -67,7 +67,10 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
         specs.push_back(sp);
         const std::string id = task_id(sp);
         tasks.push_back({id, sim::scene_text(point_scene(o, sp, task_seed(o.study.seed, id))) +
-                                 fmt("\n[phase_diagram]\ntrend_alpha = %.17g\n", o.trend_alpha)});
+                                 fmt("\n[phase_diagram]\ntrend_alpha = %.17g\ntrend_block_taus = %.17g\ntrend_blocks = %zu..%zu\n"
+                                     "trend_tolerance = %.17g\n",
+                                     o.trend_alpha, analysis::class_trend_options().block_taus, analysis::class_trend_options().min_blocks,
+                                     analysis::class_trend_options().max_blocks, analysis::class_trend_options().tolerance)});
       }
   PhaseDiagramResult res;
   res.options = o;
@@ -114,7 +117,7 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
               tt.push_back(en.time[j]);
               ee.push_back(en.mean_E[j]);
             }
-          analysis::TrendOptions to;
+          analysis::TrendOptions to = analysis::class_trend_options();
           to.alpha = o.trend_alpha;
           const analysis::GrowthResult g = analysis::growth_test(tt, ee, to);
           trend_cls = g.verdict == analysis::Growth::stationary ? "uniform"

@@ -120,7 +120,7 @@ Record single_particle(const RegimesOptions& o, const sim::Scene& sc) {
   std::string growth;
   double slope = NAN, slope_error = NAN, trend_p = NAN;
   if (outcome == Outcome::steady) {
-    analysis::TrendOptions to;
+    analysis::TrendOptions to = analysis::class_trend_options();
     to.alpha = o.trend_alpha;
     const analysis::GrowthResult g = analysis::growth_test(wt, wE, to);
     growth = analysis::to_string(g.verdict) + ": " + g.why;
@@ -158,6 +158,13 @@ Record single_particle(const RegimesOptions& o, const sim::Scene& sc) {
 
 bool near(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
 
+// In the task text, so that stored results of other trend settings are not reused.
+std::string trend_settings() {
+  const analysis::TrendOptions t = analysis::class_trend_options();
+  return fmt("trend_block_taus = %.17g\ntrend_blocks = %zu..%zu\ntrend_tolerance = %.17g\n", t.block_taus, t.min_blocks,
+             t.max_blocks, t.tolerance);
+}
+
 }  // namespace
 
 std::vector<double> default_regimes_grid() { return parse_values("0.05:0.25:0.005", "--sin-theta"); }
@@ -187,8 +194,9 @@ RegimesResult run_regimes(const RegimesOptions& in) {
           starts.push_back(st);
           const std::string id = task_id(st);
           const sim::Scene sc = start_scene(o, st, task_seed(o.study.seed, id));
-          tasks.push_back({id, sim::scene_text(sc) + fmt("\n[regimes]\nwindow = %.17g\nstop_below = %.17g\nstop_confirm = %.17g\naccelerated_above = %.17g\nsample_every = %.17g\ntrend_alpha = %.17g\n",
-                                                         o.window, o.stop_below, o.stop_confirm, o.accelerated_above, o.sample_every, o.trend_alpha)});
+          tasks.push_back({id, sim::scene_text(sc) + fmt("\n[regimes]\nwindow = %.17g\nstop_below = %.17g\nstop_confirm = %.17g\naccelerated_above = %.17g\nsample_every = %.17g\ntrend_alpha = %.17g\n%s",
+                                                         o.window, o.stop_below, o.stop_confirm, o.accelerated_above, o.sample_every, o.trend_alpha,
+                                                         trend_settings().c_str())});
         }
   RegimesResult res;
   res.options = o;

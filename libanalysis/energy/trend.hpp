@@ -29,9 +29,21 @@ struct TrendOptions {
   /// sized by an underestimated tau are correlated and make the test liberal.
   std::size_t max_blocks = 10;
   /// Stationary needs the change over the record, |slope| (t_end - t_begin),
-  /// bounded at 1 - alpha by tolerance |mean|.
+  /// bounded at 1 - alpha by tolerance |mean|. 0.2 is for a plateau value
+  /// (analyze's "plateau X +- e"); class_trend_options() relaxes it for a class.
   double tolerance = 0.2;
 };
+
+/// For a class (uniform / steady against accelerating), not a plateau value:
+/// tolerance 1, the series cannot have doubled within the record at
+/// 1 - alpha. With 0.2 every uniform run of the quick phase diagram (20
+/// disks, t = 2500 .. 5000, slope errors of ~10% of the mean per record)
+/// came out undecided.
+[[nodiscard]] inline TrendOptions class_trend_options() {
+  TrendOptions o;
+  o.tolerance = 1.0;
+  return o;
+}
 
 struct TrendResult {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();

@@ -357,21 +357,21 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
   // Uniform only once the last plateau is one: mean E stationary there.
   FlowState& f = s.flow;
   if (f.available && f.state == "uniform") {
-    const Plateau& last = onset_seen ? en.after : en.before;
-    f.trend = last.trend;
-    const std::string where = " over t = " + num(last.t_begin) + " .. end: ";
-    switch (last.trend.verdict) {
-      case Trend::stationary: f.why += "; mean E stationary" + where + last.trend.why; break;
+    const double from = onset_seen ? on.t_onset : transient;
+    f.trend = window_trend(in.energy_time, in.mean_E, from, inf, o.state_trend);
+    const std::string where = " over t = " + num(from) + " .. end: ";
+    switch (f.trend.verdict) {
+      case Trend::stationary: f.why += "; mean E stationary" + where + f.trend.why; break;
       case Trend::rising:
       case Trend::falling:
         f.state = "transient";
-        f.why = std::string("still ") + (last.trend.verdict == Trend::rising ? "rising" : "falling") + where +
-                last.trend.why + " (no verdict yet)";
+        f.why = std::string("still ") + (f.trend.verdict == Trend::rising ? "rising" : "falling") + where +
+                f.trend.why + " (no verdict yet)";
         break;
       case Trend::undecided:
         f.state = "undecided";
         f.why = "mean E between " + num(f.static_below) + " and " + num(f.accelerated_above) + ", trend" + where +
-                last.trend.why;
+                f.trend.why;
         break;
     }
   }

@@ -52,6 +52,9 @@ struct AnalyzeOptions {
   /// Plateaus and the uniform state need a stationary mean E (trend test);
   /// a rising or falling one is a transient, an imprecise one undecided.
   TrendOptions trend{};
+  /// The flow state is a class (uniform against growing), not a plateau
+  /// value: its stationarity allows a change up to the mean (class_trend_options).
+  TrendOptions state_trend = class_trend_options();
   double onset_alpha = OnsetOptions{}.alpha;  ///< false alarms per run against AR(1) red noise
   /// Episodes of the geometric detector (a cluster present in consecutive
   /// snapshots, one-frame misses bridged); one of at least this many

@@ -285,7 +285,9 @@ TEST_F(AnalyzeRun, SummaryAgreesWithRunDataFieldByField) {
   const auto trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY);
   EXPECT_EQ(s.energy.before.trend.verdict, trend.verdict);
   EXPECT_EQ(s.energy.before.trend.slope, trend.slope);
-  EXPECT_EQ(s.flow.state, state_of(trend.verdict)) << s.flow.why;
+  const auto state_trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY,
+                                                            granflow::analysis::class_trend_options());
+  EXPECT_EQ(s.flow.state, state_of(state_trend.verdict)) << s.flow.why;
   EXPECT_DOUBLE_EQ(s.flow.final_mean_E, d.mean_E.back());
   EXPECT_DOUBLE_EQ(s.flow.max_mean_E, *std::max_element(d.mean_E.begin(), d.mean_E.end()));
 
@@ -343,7 +345,9 @@ TEST_F(AnalyzeRun, TextSummaryShowsTheIndependentValues) {
             std::string::npos)
       << t;
   const auto trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY);
-  EXPECT_EQ(line_of(t, "flow").rfind("  flow        " + state_of(trend.verdict) + ": ", 0), 0u) << t;
+  const auto state_trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY,
+                                                            granflow::analysis::class_trend_options());
+  EXPECT_EQ(line_of(t, "flow").rfind("  flow        " + state_of(state_trend.verdict) + ": ", 0), 0u) << t;
   EXPECT_NE(line_of(t, "flux").find("; " + std::to_string(x.down) + " down, " + std::to_string(x.up) +
                                     " up in t = 250 .. 1000"),
             std::string::npos)
@@ -372,7 +376,9 @@ TEST_F(AnalyzeRun, JsonParsesAndAgreesWithTextAndRunData) {
   EXPECT_EQ(r["scene"]["L"].num, d.L);  // full precision: the same double
   EXPECT_EQ(r["scene"]["completed"].b, true);
   EXPECT_EQ(r["flow"]["state"].str,
-            state_of(granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY).verdict));
+            state_of(granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY,
+                                                      granflow::analysis::class_trend_options())
+                         .verdict));
   EXPECT_EQ(r["flow"]["final_mean_E"].num, d.mean_E.back());
   EXPECT_EQ(r["flux"]["down"].num, static_cast<double>(x.down));
   EXPECT_EQ(r["flux"]["up"].num, static_cast<double>(x.up));

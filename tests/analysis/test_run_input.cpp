@@ -2,7 +2,9 @@
 // every output, on run data built here.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <vector>
 #include <string>
 
 #include "libanalysis/report/analyze.hpp"
@@ -109,4 +111,54 @@ TEST(RunInput, IncompleteAndFailedRunsFlaggedInEveryOutput) {
   d.completed = false;
   d.end = "stopped: mean E above 500";
   EXPECT_TRUE(rep::run_flags(d).empty());
+}
+
+// A cluster that forms at t = 500 and dissolves at t = 1400 in a record to
+// t = 1990 (it lives 45% of the record after the transient, less than the
+// half the old geometric rule needed): analyze reports one episode, dissolved,
+// born at its first snapshot and ended at the first snapshot without it.
+TEST(AnalyzeInput, ClusterThatFormsAndDissolvesIsReportedDissolved) {
+  RunData d = good();
+  d.n = 200;
+  d.L = 200.0 * (1.0 + 2.0 * 0.001);
+  d.scene["scene.n_s"] = "200";
+  d.crossing_time.clear();
+  d.crossing_particle.clear();
+  d.crossing_direction.clear();
+  d.energy_time.clear();
+  d.mean_E.clear();
+  for (int k = 0; k <= 1990; ++k) {
+    d.energy_time.push_back(k);
+    d.mean_E.push_back(5.0);
+  }
+  rep::RunInput in = rep::run_input(d);
+  for (int k = 0; k < 200; ++k) in.snapshot_time.push_back(10.0 * k);
+  const double L = in.L;
+  in.snapshot_positions = [L](std::size_t frame) {
+    // Evenly spread disks (no cluster), or half of them packed into 10 d.
+    const bool clustered = frame >= 50 && frame < 140;
+    std::vector<double> xy;
+    for (int i = 0; i < 200; ++i) {
+      const double x = clustered && i < 100 ? 80.0 + 0.1 * i : L * (i + 0.5) / 200.0;
+      xy.push_back(std::fmod(x + 3.0 * static_cast<double>(frame), L));
+      xy.push_back(1.0 + 0.01 * (i % 7));
+    }
+    return xy;
+  };
+  const auto s = rep::analyze_run(in).summary;
+  ASSERT_TRUE(s.cluster_episodes.available) << s.cluster_episodes.missing;
+  ASSERT_EQ(s.cluster_episodes.episodes.size(), 1u);
+  const auto& e = s.cluster_episodes.episodes[0];
+  EXPECT_TRUE(e.dissolved);
+  EXPECT_DOUBLE_EQ(e.birth, 500.0);
+  EXPECT_DOUBLE_EQ(e.end, 1400.0);
+  EXPECT_EQ(s.cluster_episodes.dissolved, 1u);
+  EXPECT_NE(rep::format_run(s).find("t = 500 .. 1400 dissolved"), std::string::npos) << rep::format_run(s);
+  // Two such runs: the ensemble's cluster survival has two dissolved episodes of 900.
+  const std::vector<rep::RunSummary> two{s, s};
+  const auto ens = rep::analyze_ensemble(two);
+  ASSERT_TRUE(ens.cluster_life.available);
+  EXPECT_EQ(ens.cluster_times, (std::vector<double>{900.0, 900.0}));
+  EXPECT_EQ(ens.cluster_observed, (std::vector<int>{1, 1}));
+  EXPECT_DOUBLE_EQ(ens.cluster_median.median, 900.0);
 }
