@@ -15,6 +15,7 @@ add_library(granflow_analysis
   onset/onset.cpp
   lifetimes/kaplan_meier.cpp
   lifetimes/exponential.cpp
+  lifetimes/episodes.cpp
   clusters/density.cpp
   clusters/cluster.cpp
   clusters/spacetime.cpp
@@ -24,6 +25,7 @@ add_library(granflow_analysis
   classify/flow_analysis.cpp
   energy/restitution.cpp
   energy/series_stats.cpp
+  energy/trend.cpp
 )
 add_library(granflow::analysis ALIAS granflow_analysis)
 target_include_directories(granflow_analysis PUBLIC
