@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "cli/did_you_mean.hpp"
+#include "libsim/core/did_you_mean.hpp"
 #include "cli/options.hpp"
 #include "cli/run_notes.hpp"
 #include "libsim/core/errors.hpp"

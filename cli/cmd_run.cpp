@@ -49,6 +49,8 @@ int cmd_run(const std::vector<std::string>& args) {
     out = vm["resume"].as<std::string>();
   }
   if (out.empty()) throw sim::InputError("missing -o RUN.h5 (the run file to write)");
+  if (const fs::path folder = fs::path(out).parent_path(); !folder.empty() && !fs::is_directory(folder))
+    throw sim::InputError("cannot write '" + out + "': the folder '" + folder.string() + "' does not exist");
 
   // What to run: a scene, or on --resume the killed run's checkpoint (or, killed
   // before its first checkpoint, its own scene from the start).

@@ -171,11 +171,11 @@ int cmd_phase_diagram(const std::vector<std::string>& args) {
   add_common(opts, c);
   opts.add_options()("sin-theta", po::value<std::string>(), "grid of sin theta (default 0.1:0.5:0.05)")(
       "rho", po::value<std::string>(), "grid of rho = n / L (default 0.25:1.5:0.25)")(
-      "trials", po::value(&o.trials), "runs per point (default 10)")("t-max", po::value(&o.t_max), "(default 20000)")(
-      "accelerated-above", po::value(&o.accelerated_above), "(default 500)")(
+      "trials", po::value(&o.trials), "runs per point (default 10)")("t-max", po::value(&o.t_max), "length of each run (default 20000)")(
+      "accelerated-above", po::value(&o.accelerated_above), "accelerated: mean E above this (default 500)")(
       "static-below", po::value(&o.static_below), "mean E threshold of 'static' (default 1e-6)")(
       "below-after", po::value(&o.below_after), "the static test applies from this time (default 10)")(
-      "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)")("alpha", po::value(&o.alpha), "(default 3)")(
+      "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)")("alpha", po::value(&o.alpha), "drop height spread: y(0) = 1.002 + alpha xi (default 3)")(
       "quick", "a small grid that finishes in about five minutes on two cores: sin theta 0.3,0.4,0.45,0.5 x rho "
                "0.5,0.65,1; 3 trials; t_max 5000 (other options still override)");
   const po::variables_map vm = parse_command_line(args, opts);
@@ -212,7 +212,8 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
   opts.add_options()("L", po::value<std::string>(), "system sizes, each 1.002 n_s (default 125.25,250.5,501)")(
       "rho", po::value<std::string>(), "densities (default 0.75)")("seeds", po::value(&o.seeds), "runs per (L, rho) (default 2)")(
       "t-end", po::value(&o.t_end), "length of each run (default 3000)")(
-      "sin-theta", po::value(&o.sin_theta), "(default 0.45)")("transient", po::value(&o.transient), "(default 300)")(
+      "sin-theta", po::value(&o.sin_theta), "slope of every run (default 0.45)")(
+      "transient", po::value(&o.transient), "analysis starts at this time (default 300)")(
       "snapshot-every", po::value(&o.snapshot_every), "frames for the cluster geometry (default 10)")(
       "paper", "the paper-size setting (other options still override)");
   const po::variables_map vm = parse_command_line(args, opts);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "libsim/core/did_you_mean.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/version.hpp"
 
@@ -41,8 +42,8 @@ const Command kCommands[] = {
 void usage(std::FILE* to) {
   std::fprintf(to, "granflow %s: dilute granular flow on a rough slope\n\nusage: granflow COMMAND [options]\n\n",
                granflow::kVersion);
-  for (const auto& c : kCommands) std::fprintf(to, "  %-12s %s\n", c.name, c.summary);
-  std::fprintf(to, "  %-12s %s\n", "version", "print the version and commit");
+  for (const auto& c : kCommands) std::fprintf(to, "  %-14s %s\n", c.name, c.summary);
+  std::fprintf(to, "  %-14s %s\n", "version", "print the version and commit");
   std::fprintf(to, "\n'granflow COMMAND --help' for a command's options.\n");
 }
 
@@ -79,7 +80,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  std::fprintf(stderr, "granflow: unknown command '%s'\n\n", name.c_str());
+  std::vector<std::string> names{"version", "help"};
+  for (const auto& c : kCommands) names.emplace_back(c.name);
+  std::fprintf(stderr, "granflow: unknown command '%s'%s\n\n", name.c_str(), granflow::suggestion(name, names).c_str());
   usage(stderr);
   return 2;
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "libsim/core/did_you_mean.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
 #include "libsim/integrate/integrator.hpp"
@@ -263,13 +264,24 @@ std::int64_t Scene::every_steps(double interval) const {
 }
 std::int64_t Scene::total_steps() const { return std::llround(t_end / dt); }
 
+// "; did you mean 'scene.rho'?" for a mistyped key, or "".
+static std::string key_suggestion(const std::string& key) {
+  std::vector<std::string> names;
+  for (const auto& k : kKeywords) names.push_back(full_key(k));
+  // As close as a third of the key's own name (after the section), so that
+  // scene.foo is taken for no key while scene.rhoo is scene.rho.
+  const std::size_t dot = key.rfind('.');
+  const std::size_t name_length = dot == std::string::npos ? key.size() : key.size() - dot - 1;
+  return suggestion(key, names, std::max<std::size_t>(1, name_length / 3));
+}
+
 void apply_override(Scene& s, std::string_view assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string_view::npos)
     throw InputError("--set " + shown(assignment) + ": expected section.key=value");
   const std::string key(trim(assignment.substr(0, eq)));
   const Keyword* k = find_keyword(key);
-  if (!k) throw InputError("unknown key '" + key + "' in --set (see `granflow keys`)");
+  if (!k) throw InputError("unknown key '" + key + "' in --set" + key_suggestion(key) + " (see `granflow keys`)");
   k->set(s, assignment.substr(eq + 1), key);
 }
 
@@ -282,7 +294,8 @@ Scene parse_scene_text(std::string_view text, std::string_view origin, std::span
   try {
     po::store(po::parse_config_file(in, desc, /*allow_unregistered=*/false), vm);
   } catch (const po::unknown_option& e) {
-    throw InputError("unknown key '" + e.get_option_name() + "' in " + std::string(origin) + " (see `granflow keys`)");
+    throw InputError("unknown key '" + e.get_option_name() + "' in " + std::string(origin) +
+                     key_suggestion(e.get_option_name()) + " (see `granflow keys`)");
   } catch (const po::invalid_config_file_syntax& e) {
     // Not e.what(): Boost 1.74 substitutes the line into its template until no
     // "%invalid_line%" is left, which never ends for a line that holds one.

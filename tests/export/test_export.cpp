@@ -292,3 +292,58 @@ TEST(Pictures, BadRequestsAreRefusedBeforeAnyWork) {
   EXPECT_EQ(slurp(dir + "/keep.png").substr(1, 3), "PNG");
   EXPECT_FALSE(fs::exists(dir + "/keep.png.tmp"));
 }
+
+// Issue 12's small things: did-you-mean, a missing output folder, --help.
+TEST(Cli, MistypedNamesGetANearbySuggestionAndOnlyThen) {
+  const std::string dir = test::temp_dir("cli-typos");
+  auto r = test::granflow("exprot");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown command 'exprot'; did you mean 'export'?"), std::string::npos) << r.output;
+  r = test::granflow("zzz");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown command 'zzz'\n"), std::string::npos) << r.output;
+  r = test::granflow("run --set scene.rhoo=1 -o " + dir + "/a.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown key 'scene.rhoo' in --set; did you mean 'scene.rho'?"), std::string::npos) << r.output;
+  std::ofstream(dir + "/s.ini") << "[scene]\nsin_thta = 0.4\n";
+  r = test::granflow("run " + dir + "/s.ini -o " + dir + "/a.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("unknown key 'scene.sin_thta' in '" + dir + "/s.ini'; did you mean 'scene.sin_theta'?"),
+            std::string::npos)
+      << r.output;
+  r = test::granflow("run --set scene.foo=1 -o " + dir + "/a.h5");
+  EXPECT_EQ(r.output.find("did you mean"), std::string::npos) << r.output;
+}
+
+TEST(Cli, RunIntoAMissingFolderSaysSo) {
+  const std::string dir = test::temp_dir("cli-folder");
+  const auto r = test::granflow("run -q -o " + dir + "/no/such/x.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("cannot write '" + dir + "/no/such/x.h5': the folder '" + dir + "/no/such' does not exist"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(Cli, HelpListsEveryCommandInOneColumnAndEveryStudyOptionIsDescribed) {
+  const auto r = test::granflow("--help");
+  ASSERT_EQ(r.code, 0);
+  std::istringstream lines(r.output);
+  std::size_t column = 0, listed = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  ", 0) != 0 || line.size() < 4 || line[2] == ' ') continue;
+    const std::size_t at = line.find_first_not_of(' ', line.find(' ', 2));
+    if (column == 0) column = at;
+    EXPECT_EQ(at, column) << line;
+    ++listed;
+  }
+  EXPECT_GE(listed, 12u);
+  for (const char* study : {"phase-diagram", "scaling-study", "regimes"}) {
+    const auto h = test::granflow(std::string(study) + " --help");
+    std::istringstream opts(h.output);
+    for (std::string line; std::getline(opts, line);) {
+      if (line.rfind("  --", 0) != 0) continue;
+      const std::size_t desc = line.find_first_not_of(' ', line.find(' ', 4));
+      EXPECT_TRUE(desc != std::string::npos && line[desc] != '(') << study << ": " << line;
+    }
+  }
+}
