@@ -49,7 +49,7 @@ std::string title_for(const std::string& run_path, const sim::FrameReader& run, 
          sim::format_number(run.sin_theta()) + "  (gravity along the slope: +x, to the right)";
 }
 
-const sim::FrameReader open_run(const std::string& path, const char* command) {
+sim::FrameReader open_run(const std::string& path, const char* command) {
   if (path.empty()) throw sim::InputError("no run file given");
   sim::probe_read(path, [&] {
     const sim::FrameReader r(path);
@@ -67,11 +67,13 @@ int cmd_snapshot(const std::vector<std::string>& args) {
   po::options_description opts(
       "granflow snapshot RUN.h5 --t T -o FILE.png|FILE.svg [options]\n\n"
       "The disks at the snapshot frame nearest t = T, to scale: moving disks coloured by\n"
-      "speed, the rough base in grey, time and slope direction in the title.\n\nOptions");
-  std::string run_path, out;
+      "speed (or --colour), the rough base in grey, time and slope direction in the title.\n\nOptions");
+  std::string run_path, out, colour = "speed";
   double t = 0.0;
   opts.add_options()("help,h", "this help")("t", po::value(&t), "time of the frame (tau); the nearest frame is drawn")(
-      "output,o", po::value(&out), "picture to write: .png or .svg")("force", "replace an existing picture");
+      "output,o", po::value(&out), "picture to write: .png or .svg")(
+      "colour", po::value(&colour)->default_value("speed"), "what the colour shows: speed, vx, vy or omega")(
+      "force", "replace an existing picture");
   po::options_description hidden;
   hidden.add_options()("run", po::value(&run_path));
   po::positional_options_description pos;
@@ -85,13 +87,14 @@ int cmd_snapshot(const std::vector<std::string>& args) {
   const std::string ext = extension_of(out);
   if (ext != ".png" && ext != ".svg") throw sim::InputError("-o " + out + ": the picture must end in .png or .svg");
   if (!vm.count("t")) throw sim::InputError("missing --t T (the time to draw)");
+  const ColourBy by = colour_by(colour);
   if (!std::isfinite(t)) throw sim::InputError("--t must be a finite time");
   const bool force = vm.count("force") > 0;
   sim::check_output_path(out, force);
   const sim::FrameReader run = open_run(run_path, "snapshot");
   const std::size_t k = run.frame_at(t);
   const sim::Frame f = run.frame(k);
-  const PictureLayout layout = layout_for(run, {f});
+  const PictureLayout layout = layout_for(run, {f}, by);
   sim::AtomicFile file(out, force);
   ScratchDir scratch;
   const std::string terminal = ext == ".png" ? "pngcairo enhanced font 'Sans,11'" : "svg enhanced font 'Sans,11'";
@@ -111,7 +114,7 @@ int cmd_movie(const std::vector<std::string>& args) {
       "granflow movie RUN.h5 -o FILE.gif [options]\n\n"
       "The snapshot frames from --from to --to as an animated GIF (gnuplot), drawn as\n"
       "granflow snapshot draws one; one colour scale for the whole movie.\n\nOptions");
-  std::string run_path, out;
+  std::string run_path, out, colour = "speed";
   double from = -INFINITY, to = INFINITY, fps = 10.0;
   std::size_t every = 1;
   opts.add_options()("help,h", "this help")("output,o", po::value(&out), "movie to write: .gif")(
@@ -119,6 +122,7 @@ int cmd_movie(const std::vector<std::string>& args) {
       "to", po::value(&to), "last time (tau; default: the last frame)")(
       "fps", po::value(&fps)->default_value(10.0), "frames per second")(
       "every", po::value(&every)->default_value(1), "use every k-th snapshot frame")(
+      "colour", po::value(&colour)->default_value("speed"), "what the colour shows: speed, vx, vy or omega")(
       "force", "replace an existing movie");
   po::options_description hidden;
   hidden.add_options()("run", po::value(&run_path));
@@ -135,6 +139,7 @@ int cmd_movie(const std::vector<std::string>& args) {
   if (ext != ".gif") throw sim::InputError("-o " + out + ": the movie must end in .gif");
   if (!(fps > 0.0 && fps <= 100.0)) throw sim::InputError("--fps must be in (0, 100]");
   if (every < 1) throw sim::InputError("--every must be >= 1");
+  const ColourBy by = colour_by(colour);
   if (std::isnan(from) || std::isnan(to) || from > to) throw sim::InputError("--from must not be after --to");
   const bool force = vm.count("force") > 0;
   sim::check_output_path(out, force);
@@ -150,7 +155,7 @@ int cmd_movie(const std::vector<std::string>& args) {
                           sim::format_number(run.times().back()) + ")");
   std::vector<sim::Frame> frames;
   for (std::size_t k : use) frames.push_back(run.frame(k));
-  const PictureLayout layout = layout_for(run, frames);
+  const PictureLayout layout = layout_for(run, frames, by);
   sim::AtomicFile file(out, force);
   ScratchDir scratch;
   const int delay = std::max(1, static_cast<int>(std::lround(100.0 / fps)));  // GIF delays are in 1/100 s

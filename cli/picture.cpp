@@ -25,19 +25,49 @@ std::string quoted(const std::string& s) {
   return out + "'";
 }
 
+double colour_value(ColourBy c, const sim::Frame& f, std::size_t i) {
+  switch (c) {
+    case ColourBy::vx: return f.vx[i];
+    case ColourBy::vy: return f.vy[i];
+    case ColourBy::omega: return f.omega.empty() ? 0.0 : f.omega[i];
+    case ColourBy::speed: break;
+  }
+  return std::hypot(f.vx[i], f.vy[i]);
+}
+
+const char* colour_label(ColourBy c) {
+  switch (c) {
+    case ColourBy::vx: return "v_x (d/tau), + down the slope";
+    case ColourBy::vy: return "v_y (d/tau), + up from the base";
+    case ColourBy::omega: return "omega (rad/tau), + counter-clockwise";
+    case ColourBy::speed: break;
+  }
+  return "speed |v| (d/tau)";
+}
+
 }  // namespace
 
-PictureLayout layout_for(const sim::FrameReader& run, const std::vector<sim::Frame>& frames, double max_row_length) {
+ColourBy colour_by(const std::string& name) {
+  if (name == "speed") return ColourBy::speed;
+  if (name == "vx") return ColourBy::vx;
+  if (name == "vy") return ColourBy::vy;
+  if (name == "omega") return ColourBy::omega;
+  throw sim::InputError("--colour '" + name + "': one of speed, vx, vy, omega");
+}
+
+PictureLayout layout_for(const sim::FrameReader& run, const std::vector<sim::Frame>& frames, ColourBy colour,
+                         double max_row_length) {
   PictureLayout p;
+  p.colour = colour;
   p.L = run.L();
   p.rows = static_cast<std::size_t>(std::max(1.0, std::ceil(p.L / max_row_length)));
   p.row_length = p.L / static_cast<double>(p.rows);
-  double hi = 1.0, speed = 0.0;
+  double hi = 1.0, top = 0.0;
   for (const auto& f : frames) {
     for (std::size_t i = 0; i < f.y.size(); ++i) {
       if (std::isfinite(f.y[i])) hi = std::max(hi, f.y[i] + run.radius());
-      const double s = std::hypot(f.vx[i], f.vy[i]);
-      if (std::isfinite(s)) speed = std::max(speed, s);
+      const double v = std::abs(colour_value(colour, f, i));
+      if (std::isfinite(v)) top = std::max(top, v);
     }
   }
   p.y_lo = run.base().x.empty() ? -0.5 : -run.base().radius;
@@ -45,7 +75,9 @@ PictureLayout layout_for(const sim::FrameReader& run, const std::vector<sim::Fra
     for (double y : f.y)
       if (std::isfinite(y)) p.y_lo = std::min(p.y_lo, y - run.radius());
   p.y_hi = std::ceil(hi + 0.5);
-  p.speed_max = speed > 0.0 ? speed : 1.0;
+  // Speed from 0; a signed field symmetric about 0, so that 0 has one colour.
+  p.colour_hi = top > 0.0 ? top : 1.0;
+  p.colour_lo = colour == ColourBy::speed ? 0.0 : -p.colour_hi;
   // Equal scales on both axes: a row's plot area is width * (y range / row length) tall.
   const double plot_width = p.width - 200.0;
   const double row_px = std::max(60.0, plot_width * (p.y_hi - p.y_lo) / p.row_length);
@@ -60,11 +92,11 @@ std::string frame_commands(const sim::FrameReader& run, const sim::Frame& f, con
   // Disks within r of an end of the box are drawn at both ends, as the periodic box has them.
   o << "$disks << EOD\n";
   for (std::size_t i = 0; i < f.x.size(); ++i) {
-    const double speed = std::hypot(f.vx[i], f.vy[i]);
+    const double value = colour_value(p.colour, f, i);
     for (double shift : {-L, 0.0, L}) {
       const double x = f.x[i] + shift;
       if (x < -r || x > L + r) continue;
-      o << num(x) << " " << num(f.y[i]) << " " << num(r) << " " << num(speed) << "\n";
+      o << num(x) << " " << num(f.y[i]) << " " << num(r) << " " << num(value) << "\n";
     }
   }
   o << "EOD\n$base << EOD\n";
@@ -77,9 +109,10 @@ std::string frame_commands(const sim::FrameReader& run, const sim::Frame& f, con
   if (b.x.empty()) o << "0 -1000 0\n";  // gnuplot refuses an empty datablock
   o << "EOD\n";
   o << "set multiplot title " << quoted(title) << " font ',13'\n";
-  o << "set style fill solid 1.0 noborder\nset palette rgb 33,13,10\nset cbrange [0:" << num(p.speed_max) << "]\n";
+  o << "set style fill solid 1.0 noborder\nset palette rgb 33,13,10\nset cbrange [" << num(p.colour_lo) << ":"
+    << num(p.colour_hi) << "]\n";
   o << "set yrange [" << num(p.y_lo) << ":" << num(p.y_hi) << "]\nset size ratio -1\nunset key\n";
-  o << "set ylabel 'y (d), above the base'\nset cblabel 'speed |v| (d/tau)'\n";
+  o << "set ylabel 'y (d), above the base'\nset cblabel " << quoted(colour_label(p.colour)) << "\n";
   const double top = 1.0 - 90.0 / p.height, bottom = 70.0 / p.height;
   const double row_h = (top - bottom) / static_cast<double>(p.rows);
   for (std::size_t row = 0; row < p.rows; ++row) {

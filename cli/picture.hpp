@@ -11,17 +11,24 @@
 
 namespace granflow::cli {
 
+// What the disks' colour shows.
+enum class ColourBy { speed, vx, vy, omega };
+// "speed", "vx", "vy", "omega" -> the field; throws InputError naming the value otherwise.
+ColourBy colour_by(const std::string& name);
+
 struct PictureLayout {
+  ColourBy colour = ColourBy::speed;
   double L = 0.0;
   double row_length = 0.0;  // x extent of one row (d)
   std::size_t rows = 1;
   double y_lo = -0.5, y_hi = 1.0;  // the same for every frame of a movie
-  double speed_max = 1.0;         // colour scale top, the same for every frame of a movie
+  double colour_lo = 0.0, colour_hi = 1.0;  // colour scale, the same for every frame of a movie
   int width = 1600, height = 400; // pixels
 };
 
 // The layout for these frames of the run: rows of at most max_row_length d.
-PictureLayout layout_for(const sim::FrameReader& run, const std::vector<sim::Frame>& frames, double max_row_length = 120.0);
+PictureLayout layout_for(const sim::FrameReader& run, const std::vector<sim::Frame>& frames, ColourBy colour,
+                         double max_row_length = 120.0);
 
 // One frame's gnuplot commands (after `set terminal` and `set output`): the
 // data inline, so that the script is the whole picture.

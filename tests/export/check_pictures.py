@@ -48,6 +48,10 @@ text = "".join(svg.itertext())
 for words in ("t = 30 tau", "sin theta = 0.45", "x (d), down the slope", "y (d), above the base", "speed |v| (d/tau)"):
     check("SVG says '%s'" % words, words in text)
 
+run("snapshot", h5, "--t", "30", "--colour", "omega", "-o", work + "/omega.svg")
+text = "".join(ET.parse(work + "/omega.svg").getroot().itertext())
+check("SVG coloured by omega says so", "omega (rad/tau), + counter-clockwise" in text and "speed |v|" not in text)
+
 run("movie", h5, "-o", work + "/m.gif", "--from", "5", "--to", "25", "--fps", "4")
 gif = Image.open(work + "/m.gif")
 check("GIF format", gif.format == "GIF", str(gif.format))

@@ -274,6 +274,7 @@ TEST(Pictures, BadRequestsAreRefusedBeforeAnyWork) {
       {"snapshot " + run + " -o " + dir + "/a.png", "missing --t T (the time to draw)"},
       {"snapshot " + run + " --t 5 -o " + dir + "/none/a.png", "the folder '" + dir + "/none' does not exist"},
       {"movie " + run + " -o " + dir + "/a.mp4", "mp4 is not written yet; make a .gif"},
+      {"snapshot " + run + " --t 5 --colour spin -o " + dir + "/a.png", "--colour 'spin': one of speed, vx, vy, omega"},
       {"movie " + run + " -o " + dir + "/a.gif --from 40 --to 50",
        "no snapshot frame between t = 40 and 50 (the run's frames span t = 0 .. 30)"},
       {"movie " + run + " -o " + dir + "/a.gif --fps 0", "--fps must be in (0, 100]"},
