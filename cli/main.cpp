@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (name == "version" || name == "--version") {
-    std::printf("granflow %s (commit %s, run-file format %d)\n", granflow::kVersion, granflow::kGitCommit,
-                granflow::kRunFileFormat);
+    std::printf("granflow %s (commit %s, run-file format %d.%d)\n", granflow::kVersion, granflow::kGitCommit,
+                granflow::kRunFileFormat, granflow::kRunFileMinor);
     return 0;
   }
   const std::vector<std::string> args(argv + 2, argv + argc);
