@@ -62,13 +62,23 @@ PictureLayout layout_for(const sim::FrameReader& run, const std::vector<sim::Fra
   p.L = run.L();
   p.rows = static_cast<std::size_t>(std::max(1.0, std::ceil(p.L / max_row_length)));
   p.row_length = p.L / static_cast<double>(p.rows);
-  double hi = 1.0, top = 0.0;
+  double top = 0.0;
+  std::vector<double> heights;
   for (const auto& f : frames) {
     for (std::size_t i = 0; i < f.y.size(); ++i) {
-      if (std::isfinite(f.y[i])) hi = std::max(hi, f.y[i] + run.radius());
+      if (std::isfinite(f.y[i])) heights.push_back(f.y[i] + run.radius());
       const double v = std::abs(colour_value(colour, f, i));
       if (std::isfinite(v)) top = std::max(top, v);
     }
+  }
+  // The top is where 99% of the disks are below, not the highest jump: one
+  // disk thrown to y = 80 would otherwise squeeze the flow into a thin line.
+  // The few above are counted on the figure.
+  double hi = 1.0;
+  if (!heights.empty()) {
+    const std::size_t q = std::min(heights.size() - 1, static_cast<std::size_t>(0.99 * static_cast<double>(heights.size())));
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(q), heights.end());
+    hi = std::max(hi, heights[q] + 1.0);
   }
   p.y_lo = run.base().x.empty() ? -0.5 : -run.base().radius;
   for (const auto& f : frames)
@@ -108,7 +118,12 @@ std::string frame_commands(const sim::FrameReader& run, const sim::Frame& f, con
     }
   if (b.x.empty()) o << "0 -1000 0\n";  // gnuplot refuses an empty datablock
   o << "EOD\n";
-  o << "set multiplot title " << quoted(title) << " font ',13'\n";
+  std::size_t above = 0;
+  for (double y : f.y) above += y - r > p.y_hi;
+  const std::string note = above ? ";  " + std::to_string(above) + (above == 1 ? " disk" : " disks") + " above y = " +
+                                        num(p.y_hi) + " d (not shown)"
+                                 : "";
+  o << "set multiplot title " << quoted(title + note) << " font ',13'\n";
   o << "set style fill solid 1.0 noborder\nset palette rgb 33,13,10\nset cbrange [" << num(p.colour_lo) << ":"
     << num(p.colour_hi) << "]\n";
   o << "set yrange [" << num(p.y_lo) << ":" << num(p.y_hi) << "]\nset size ratio -1\nunset key\n";
