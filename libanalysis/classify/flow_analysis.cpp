@@ -89,7 +89,7 @@ FlowAnalysis analyse_flow(const CrossingEvents& ev, double t0, double t1, std::s
       add_frame(field, x);
       r.frame_time.push_back(frame_time[k]);
       if (step_ok) {
-        std::vector<Cluster> c = find_clusters(x, y, L, o.cluster);
+        std::vector<Cluster> c = find_clusters(x, y, L, o.cluster, o.merge_gap);
         if (!prev_x.empty())
           for (const Cluster& pc : prev_c) {
             const double v = member_velocity(pc, cbins, prev_x, x, L, r.frame_dt);

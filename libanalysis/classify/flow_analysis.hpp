@@ -26,6 +26,10 @@ struct FlowAnalysisOptions {
   TrackingOptions tracking{};
   ClassifyOptions classify{};
   double density_bin_width = 1.0;  ///< of the space-time field (d)
+  /// Dense runs closer than this are one body (find_clusters' merge_gap):
+  /// the shortest cluster find_cluster accepts, 10 d. Without it the L = 1002
+  /// cluster of fig. 4 fell apart into ~260 tracks shorter than a lap.
+  double merge_gap = 10.0;
   /// Tracking and member velocities need the disks to move less than this
   /// share of L between frames (nearest-image steps, predicted positions).
   double max_step_fraction = 0.25;

@@ -128,8 +128,33 @@ Cluster find_cluster(std::span<const double> x, std::span<const double> y, doubl
 }
 
 std::vector<Cluster> find_clusters(std::span<const double> x, std::span<const double> y, double L,
-                                   const ClusterOptions& o) {
-  const Scan sc = scan_runs(x, y, L, o);
+                                   const ClusterOptions& o, double merge_gap) {
+  Scan sc = scan_runs(x, y, L, o);
+  const std::size_t nb = sc.profile.bins();
+  if (merge_gap > 0.0 && sc.runs.size() > 1) {
+    // Runs in scan order go round the ring once; merge each into the previous
+    // one when the gap between them is shorter than merge_gap (a dip inside
+    // one body, not two bodies), the last with the first across the wrap.
+    const auto gap_bins = [&](const Run& a, const Run& b) { return (b.first + nb - (a.first + a.bins) % nb) % nb; };
+    const auto limit = static_cast<std::size_t>(merge_gap / sc.profile.bin_width);
+    const auto absorb = [&](Run& a, const Run& b) {
+      const std::size_t gap = gap_bins(a, b);
+      for (std::size_t i = 0; i < gap; ++i) a.particles += sc.count[(a.first + a.bins + i) % nb];
+      a.bins += gap + b.bins;
+      a.particles += b.particles;
+    };
+    std::vector<Run> merged{sc.runs.front()};
+    for (std::size_t i = 1; i < sc.runs.size(); ++i) {
+      if (gap_bins(merged.back(), sc.runs[i]) < limit) absorb(merged.back(), sc.runs[i]);
+      else merged.push_back(sc.runs[i]);
+    }
+    if (merged.size() > 1 && gap_bins(merged.back(), merged.front()) < limit) {
+      absorb(merged.back(), merged.front());
+      merged.erase(merged.begin());
+    }
+    if (merged.size() == 1 && merged.front().bins >= nb) merged.clear();  // the whole ring: not localised
+    sc.runs = std::move(merged);
+  }
   std::vector<Cluster> out;
   for (const Run& r : sc.runs) {
     Cluster c = describe(sc, r, x, y, L, o);

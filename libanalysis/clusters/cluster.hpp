@@ -54,9 +54,10 @@ struct Cluster {
 
 /// Every run above threshold that passes the same tests as find_cluster's
 /// (each with its own scan p-value), in order of position: a ring may carry
-/// several clusters at once.
+/// several clusters at once. Runs closer than merge_gap (length) are one
+/// body with a dip under threshold inside and are merged first (gap included).
 [[nodiscard]] std::vector<Cluster> find_clusters(std::span<const double> x, std::span<const double> y, double L,
-                                                 const ClusterOptions& options = {});
+                                                 const ClusterOptions& options = {}, double merge_gap = 0.0);
 
 struct ClusterSummary {
   static constexpr double nan = std::numeric_limits<double>::quiet_NaN();

@@ -1,6 +1,8 @@
 #include "libanalysis/report/text.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <cstdio>
 
 namespace granflow::analysis::report {
@@ -73,12 +75,23 @@ std::string format_run(const RunSummary& r) {
                                  g(fc.delta, 3) + "): T = " + g(fc.period) + ", p = " + g(fc.p, 3) + " (alpha " +
                                  g(fc.alpha) + "), lap frequency " + g(fc.lap_frequency) + " (fastest disk " +
                                  g(fc.fastest_lap_frequency) + ")");
-    for (const TrackedCluster& k : fc.clusters)
+    // The longest tracks (a broken-up body leaves many short ones; JSON has all).
+    std::vector<const TrackedCluster*> order;
+    for (const TrackedCluster& k : fc.clusters) order.push_back(&k);
+    std::stable_sort(order.begin(), order.end(), [](const TrackedCluster* a, const TrackedCluster* b) {
+      return a->death - a->birth > b->death - b->birth;
+    });
+    constexpr std::size_t shown = 8;
+    for (std::size_t i = 0; i < order.size() && i < shown; ++i) {
+      const TrackedCluster& k = *order[i];
       line(out, "tracked", "t = " + g(k.birth, 6) + (k.born_before ? " (or before)" : "") + " .. " + g(k.death, 6) +
                                (k.alive_at_end ? " (alive at the end)" : " (dissolved)") + ": speed " + g(k.speed) +
                                " [" + g(k.speed_low) + ", " + g(k.speed_high) + "], sd " + g(k.speed_sd, 2) + " over " +
                                std::to_string(k.windows) + " laps, " + g(k.laps, 3) + " laps, l " +
                                g(k.mean_length, 3) + ", " + g(k.mean_particles, 3) + " disks");
+    }
+    if (order.size() > shown)
+      line(out, "tracked", "and " + std::to_string(order.size() - shown) + " shorter tracks (all in --json)");
     if (fc.spacetime_available) {
       std::string m;
       for (const ModeSummary& x : fc.modes) {
