@@ -6,6 +6,7 @@
 #include "libsim/core/errors.hpp"
 #include "libsim/core/units.hpp"
 #include "libsim/core/version.hpp"
+#include "libsim/io/run_file.hpp"
 
 namespace granflow::sim {
 
@@ -32,6 +33,9 @@ h5::Handle open_values(hid_t file, const char* group);
 }  // namespace
 
 FrameReader::FrameReader(const std::string& path) : path_(path) {
+  // The run file's own checks first (its attributes against its scene_text,
+  // every declared shape against the scene): the sizes below are then trusted.
+  (void)read_run_file(path);
   file_ = h5::open_file(path);
   try {
     if (!h5::has_attr(file_, "format_version")) throw InputError("not a granflow run file (no format_version attribute)");

@@ -7,7 +7,8 @@
 // command, tab-separated: ID FILE AS COMMAND EXIT MESSAGE, FILE relative to
 // the table's folder; '#' starts a comment line.
 // AS: how the file is handed over, copied into a scratch folder:
-//   run        as R.h5, to `granflow COMMAND R.h5` (energy, analyze)
+//   run        as R.h5, to `granflow COMMAND R.h5 [OPTIONS]` (energy, analyze,
+//              export, snapshot, movie: COMMAND is "export --format xdmf -o {DIR}/x.xdmf")
 //   partial    as R.h5.partial, to `granflow run -q --resume R.h5`
 //   checkpoint as R.h5.ckpt beside a good R.h5.partial, to the same
 //   partial-after-checkpoint  as R.h5.partial beside the good checkpoint of the
@@ -69,9 +70,15 @@ int main(int argc, char** argv) {
   std::string given;
   std::vector<std::string> args{granflow};
   if (as == "run") {
+    // COMMAND is the subcommand and then its options, which go after the file;
+    // {DIR} in them is the scratch folder (for -o).
     fs::copy_file(finding, run);
     given = run;
-    args.insert(args.end(), {command, run});
+    std::stringstream words(command);
+    std::string w;
+    words >> w;
+    args.insert(args.end(), {w, run});
+    while (words >> w) args.push_back(replace_all(w, "{DIR}", dir.string()));
   } else if (as == "partial-after-checkpoint") {
     given = run + ".partial";
     fs::copy_file(fs::path(table).parent_path() / "../corpus/run_file/real-killed.ckpt", run + ".ckpt");
@@ -148,6 +155,10 @@ int main(int argc, char** argv) {
   check(use.ru_maxrss < kKilobytesAllowed, "largest resident size " + std::to_string(use.ru_maxrss) + " kB");
   check(after == before, "the file was changed");
   check(as == "run" || !fs::exists(run), "a run file was made");
+  for (const auto& e : fs::directory_iterator(dir))  // nothing written beside the inputs
+    check(e.path() == run || e.path() == given || e.path() == run + ".ckpt" || e.path() == run + ".partial" ||
+              e.path().filename() == "stderr.txt",
+          "'" + e.path().filename().string() + "' was written");
   std::printf("replay_finding: %s (%s) via %s %s: exit %d in %.2f s, at most %ld kB resident%s\n", id.c_str(),
               fs::path(finding).filename().c_str(), as.c_str(), command.c_str(), code, seconds, use.ru_maxrss, failed ? " -- FAILED" : "");
   fs::remove_all(dir);
