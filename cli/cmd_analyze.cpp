@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -20,9 +19,9 @@
 #include "libanalysis/report/text.hpp"
 #include "libsim/io/lammps_dump.hpp"
 #include "libsim/io/probe.hpp"
+#include "libsim/io/regular_file.hpp"
 
 namespace po = boost::program_options;
-namespace fs = std::filesystem;
 
 namespace granflow::cli {
 
@@ -82,10 +81,7 @@ int cmd_analyze(const std::vector<std::string>& args) {
 
   std::vector<rep::RunInput> inputs;
   for (const auto& r : runs) {
-    // A FIFO would block the read below, a device never end.
-    if (std::error_code ec; !fs::is_regular_file(r, ec))
-      throw sim::InputError(fs::exists(r, ec) ? "'" + r + "' is not a regular file (a folder, a FIFO or a device)"
-                                              : "'" + r + "' does not exist");
+    sim::require_regular_file(r);  // before the sniffing read below
     std::string head(64, '\0');
     {
       std::ifstream in(r, std::ios::binary);

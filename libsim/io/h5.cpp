@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "libsim/core/errors.hpp"
+#include "libsim/io/regular_file.hpp"
 
 namespace granflow::sim::h5 {
 
@@ -92,12 +93,7 @@ Handle create_file(const std::string& path, bool swmr_format) {
 
 Handle open_file(const std::string& path) {
   silence_errors();
-  // Opening a FIFO blocks until someone writes to it, and a device never ends.
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw InputError("'" + path + "' does not exist");
-  if (!std::filesystem::is_regular_file(status))
-    throw InputError("'" + path + "' is not a regular file (a folder, a FIFO or a device)");
+  require_regular_file(path);
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError("'" + path + "' is not an HDF5 file, or it is truncated or unreadable");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   // Only a file of superblock version 3 or later can be written in SWMR mode

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "libsim/core/errors.hpp"
+#include "libsim/io/regular_file.hpp"
 
 namespace granflow::sim {
 
@@ -181,13 +182,8 @@ std::vector<DumpFrame> parse_lammps_dump(std::string_view bytes, const std::stri
 }
 
 std::vector<DumpFrame> read_lammps_dump(const std::string& path) {
-  // A FIFO would block the open, a device never end. What is read is then
-  // bounded by the file: the parse holds at most 4 bytes of values per byte.
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw InputError("'" + path + "' does not exist");
-  if (!std::filesystem::is_regular_file(status))
-    throw InputError("'" + path + "' is not a regular file (a folder, a FIFO or a device)");
+  // What is read is then bounded by the file: the parse holds at most 4 bytes of values per byte.
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot read '" + path + "'");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -12,6 +12,7 @@
 #include "libsim/core/did_you_mean.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
+#include "libsim/io/regular_file.hpp"
 #include "libsim/integrate/integrator.hpp"
 
 namespace po = boost::program_options;
@@ -319,12 +320,9 @@ Scene parse_scene_text(std::string_view text, std::string_view origin, std::span
 
 Scene load_scene(const std::string& path, std::span<const std::string> overrides) {
   if (path.empty()) return parse_scene_text("", "the built-in default scene", overrides);
+  if (!std::filesystem::exists(path)) throw InputError("cannot open scene file '" + path + "'");
+  require_regular_file(path, "scene file ");
   std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) throw InputError("cannot open scene file '" + path + "'");
-  // A FIFO would block the open, a device never end.
-  if (!std::filesystem::is_regular_file(status))
-    throw InputError("scene file '" + path + "' is not a regular file (a folder, a FIFO or a device)");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("cannot open scene file '" + path + "'");
   // 64 MiB holds a list layout of about 10^6 disks. Read at most one byte more
