@@ -15,7 +15,7 @@
 //              seed corpus (corpus/run_file/real-killed.ckpt), to the same:
 //              what --resume copies from the partial is read after the checkpoint
 // MESSAGE may hold {FILE}: the path the command was given (R.h5, R.h5.partial
-// or R.h5.ckpt). Exit 0 when everything holds; 1 with what differed.
+// or R.h5.ckpt), and {ANY}: any text. Exit 0 when everything holds; 1 with what differed.
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -35,6 +35,27 @@ namespace fs = std::filesystem;
 namespace {
 constexpr double kSecondsAllowed = 30.0;  // "within seconds": a hang guard, far above the < 1 s these take
 constexpr long kKilobytesAllowed = 1L << 20;  // 1 GB
+
+// `pattern` with {ANY} standing for any text (a signal's name differs between
+// a plain and a sanitized build).
+bool matches(const std::string& text, const std::string& pattern) {
+  const std::string any = "{ANY}";
+  std::size_t at = 0, from = 0;
+  bool first = true;
+  while (true) {
+    const std::size_t next = pattern.find(any, from);
+    const std::string part = pattern.substr(from, next == std::string::npos ? std::string::npos : next - from);
+    if (next == std::string::npos) {  // the last part ends the text
+      return text.size() >= at + part.size() && text.compare(text.size() - part.size(), part.size(), part) == 0 &&
+             (!first || text.size() == part.size());
+    }
+    const std::size_t found = first ? (text.compare(0, part.size(), part) == 0 ? 0 : std::string::npos) : text.find(part, at);
+    if (found == std::string::npos) return false;
+    at = found + part.size();
+    from = next + any.size();
+    first = false;
+  }
+}
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
@@ -149,7 +170,7 @@ int main(int argc, char** argv) {
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   check(!killed, "granflow did not end within " + std::to_string(2 * kSecondsAllowed) + " s; killed");
   check(code == want_exit, "exit " + std::to_string(code) + ", expected " + std::to_string(want_exit));
-  check(message == want_message, "message\n  got:      " + message + "\n  expected: " + want_message);
+  check(matches(message, want_message), "message\n  got:      " + message + "\n  expected: " + want_message);
   check(message.find('\n') == std::string::npos, "the message is not one line");
   check(seconds < kSecondsAllowed, "took " + std::to_string(seconds) + " s");
   check(use.ru_maxrss < kKilobytesAllowed, "largest resident size " + std::to_string(use.ru_maxrss) + " kB");
