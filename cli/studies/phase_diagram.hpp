@@ -1,5 +1,5 @@
 #pragma once
-// Study 3 (physics.md results 4 and 5): the paper's phase diagram at
+// Study 3 (docs/model.md results 4 and 5): the paper's phase diagram at
 // L = 20.04. Per (sin theta, rho) point `trials` runs from the paper's
 // initial condition, each with its own seed; a run is
 //   accelerated when mean E exceeds 500 by t_max (= 20000),
@@ -25,7 +25,7 @@ struct PhaseDiagramOptions {
   int trials = 10;
   double t_max = 20000.0;
   double accelerated_above = 500.0;
-  double static_below = 1e-6;  // "E becomes zero" (physics.md: a documented threshold)
+  double static_below = 1e-6;  // "E becomes zero" (docs/model.md: a documented threshold)
   double below_after = 10.0;   // every run starts at rest: the static test starts here
   int n_s = 20;                // L = 20.04
   double alpha = 3.0;

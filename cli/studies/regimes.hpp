@@ -1,5 +1,5 @@
 #pragma once
-// Study 2 (physics.md result 2): one disk (scene.n = 1) on the rough slope,
+// Study 2 (docs/model.md result 2): one disk (scene.n = 1) on the rough slope,
 // over a grid of sin theta and a set of starts; each run classified
 //   stopped     (regime A behaviour): E stays below stop_below for stop_confirm;
 //   accelerated (regime C): E exceeds accelerated_above;

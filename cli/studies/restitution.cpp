@@ -154,7 +154,7 @@ std::vector<Comparison> compare_restitution(const std::vector<RestitutionRow>& r
                                count ? num(sum / count, 5) + " (free pair, dt = 1e-4, mean over " +
                                            std::to_string(count) + " speeds)"
                                      : ""));
-  // The analytic values (physics.md, from Table I): every row within the tolerance of its dt.
+  // The analytic values (docs/model.md, from Table I): every row within the tolerance of its dt.
   for (const char* cfg : {"free_pair", "glued"}) {
     const std::string id = std::string("restitution.analytic_") + cfg;
     Comparison c = describe(ref, id);

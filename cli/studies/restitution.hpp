@@ -1,5 +1,5 @@
 #pragma once
-// Study 1 (physics.md result 1): one collision at a time, a free pair head-on
+// Study 1 (docs/model.md result 1): one collision at a time, a free pair head-on
 // and a moving disk dropped on a glued disk, over several impact speeds and
 // time steps; e_n and the contact time against the linear spring-dashpot's
 // analytic values and the paper's "around 0.7".
@@ -15,7 +15,7 @@ struct RestitutionOptions {
   std::vector<double> dts{1e-4, 1e-5};
   // Touch phases averaged over: the dashpot switches on with a jump at
   // touch-down, so one collision's e_n depends on where in a step the touch
-  // falls (physics.md); phase k starts the gap at 0.01 + speed dt (k + 1/2) / phases.
+  // falls (docs/model.md); phase k starts the gap at 0.01 + speed dt (k + 1/2) / phases.
   int phases = 8;
   // Agreement with the analytic value: |e_n / e_analytic - 1| <= tolerance_at_1e-4 * (dt / 1e-4)
   // (first order in dt, as the touch-down jump makes it). Contact time: within contact_time_tolerance.

@@ -1,5 +1,5 @@
 #pragma once
-// Study 4 (physics.md results 6 and 7): long runs at sin theta = 0.45 over a
+// Study 4 (docs/model.md results 6 and 7): long runs at sin theta = 0.45 over a
 // list of system sizes L and densities rho, several seeds each, analysed with
 // libanalysis: the onset of clustering (or censoring), whether the flux turns
 // periodic (a travelling cluster), the cluster's length l and height h; then

@@ -17,7 +17,7 @@ struct Restitution {
   double contact_time = nan;  ///< t_end - t_start: resolved to the sampling step
 };
 
-/// t, v_n (relative normal velocity, physics.md sign: v_n = v_ij . n < 0
+/// t, v_n (relative normal velocity, docs/model.md sign: v_n = v_ij . n < 0
 /// while approaching) and overlap (d - |r_ij|, > 0 in contact) sampled
 /// together across one collision, starting before touch-down. Uses the
 /// first contact; throws when the series does not contain a full contact

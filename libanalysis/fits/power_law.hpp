@@ -1,5 +1,5 @@
 #pragma once
-// Scaling of the cluster with the system size (physics.md, result 7):
+// Scaling of the cluster with the system size (docs/model.md, result 7):
 // l ~ L^beta, h ~ L^beta', beta + beta' = 1, and the critical size L_c with
 // l(L_c) = L_c.
 

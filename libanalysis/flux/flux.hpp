@@ -1,6 +1,6 @@
 #pragma once
 // The flux Phi(t): particles passing x = L/2 per interval Delta t, from the
-// crossing events a run records (physics.md, Observables).
+// crossing events a run records (docs/model.md, Observables).
 
 #include <cstddef>
 #include <span>

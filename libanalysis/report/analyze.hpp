@@ -37,7 +37,7 @@ struct AnalyzeOptions {
   /// stop.mean_E_below when it set one, else default_static_below.
   double static_below = 0.0;
   double default_static_below = 1e-4;
-  double accelerated_above = 500.0;  ///< physics.md result 5
+  double accelerated_above = 500.0;  ///< docs/model.md result 5
   /// Onset reference window: [transient, transient + min(reference_length, (t_reached - transient) / 4)).
   double reference_length = 700.0;
   double onset_window = 200.0;      ///< sliding window of the onset statistic (20 bins of Delta t = 10)

@@ -39,7 +39,7 @@ struct ContactForce {
   double overlap = 0.0;  // d - |r_ij|
 };
 
-// One contact, physics.md: rx, ry = r_j - r_i with r2 = |r_ij|^2 < d^2;
+// One contact, docs/model.md: rx, ry = r_j - r_i with r2 = |r_ij|^2 < d^2;
 // dvx, dvy = v_j - v_i; omega_sum = omega_i + omega_j. u_t is this contact's
 // history (ignored by a frictionless law).
 template <class L>

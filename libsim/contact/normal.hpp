@@ -1,6 +1,6 @@
 #pragma once
 // The normal sub-models. F_n is the force on i along n = r_ij/|r_ij| (n points
-// from i to j), so a repulsive force is negative. physics.md, "Particles and
+// from i to j), so a repulsive force is negative. docs/model.md, "Particles and
 // contacts"; the paper's eq. (2).
 #include <algorithm>
 #include <string_view>

@@ -80,7 +80,7 @@ class PairTerm final : public ForceTerm {
       a.ay[j] -= f.fy / kMass;
       if constexpr (Law::kSpin) {
         a.alpha[i] += f.torque * kInvInertia;
-        a.alpha[j] += f.torque * kInvInertia;  // same sign on both disks (physics.md)
+        a.alpha[j] += f.torque * kInvInertia;  // same sign on both disks (docs/model.md)
       }
       ++contacts;
       max_overlap = std::max(max_overlap, f.overlap);

@@ -40,7 +40,7 @@ Record spring_dashpot(double m_eff, double v0, double step) {
 }  // namespace
 
 TEST(Restitution, SpringDashpotMatchesPhysicsTable) {
-  // physics.md, result 1: free pair (m_eff = 1/2) e_n = 0.69995, contact 0.0100;
+  // docs/model.md, result 1: free pair (m_eff = 1/2) e_n = 0.69995, contact 0.0100;
   // disk on a glued disk (m_eff = 1) e_n = 0.77768, contact 0.0141.
   const double step = 1e-6;
   const auto a = spring_dashpot(0.5, 1.3, step);

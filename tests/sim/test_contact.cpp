@@ -101,7 +101,7 @@ TEST(Contact, AnOverDampedContactHasNoRestitutionAndNoEnd) {
 TEST(ContactLaw, AnalyticValuesOfPhysicsMd) {
   EXPECT_NEAR(analytic(0.5).e_n, 0.69995, 5e-6);
   EXPECT_NEAR(analytic(0.5).t_c, 0.0100, 5e-5);
-  EXPECT_NEAR(analytic(1.0).e_n, 0.77768, 1e-5);  // 0.7776747: physics.md rounds up
+  EXPECT_NEAR(analytic(1.0).e_n, 0.77768, 1e-5);  // 0.7776747: docs/model.md rounds up
   EXPECT_NEAR(analytic(1.0).t_c, 0.0141, 5e-5);
 }
 

@@ -195,7 +195,7 @@ TEST_P(LongContact, SpinningInAGrooveCappedIsPassivePaperGivesEnergyBack) {
   // with F_n = m g / (2 cos 30) = 0.58: 5e-6. The paper's law keeps the u_t the
   // slide piled up, pushes on at the cap when the slide ends and spins the disk
   // back up: most of the energy returns. That is the model as written
-  // (physics.md keeps it by default); the test pins it down.
+  // (docs/model.md keeps it by default); the test pins it down.
   const auto& p = GetParam();
   sim::Run run(test::scene({"scene.n=1", "scene.sin_theta=0", "initial.layout=list", "initial.x=" + num(5.5 * kSpacing),
                             "initial.y=" + num(kGrooveY + 1e-6), "initial.omega=10", "model.integrator=" + p.integrator,

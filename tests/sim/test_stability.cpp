@@ -189,7 +189,7 @@ double disk_on_top(const std::string& integrator, bool tangential, double dt) {
     if (4 * k < 3 * steps) continue;
     if (tangential) {
       const double rx = x5 - s.x[0], ry = -s.y[0], r = std::hypot(rx, ry);
-      const double v_t = (-s.vx[0]) * (-ry / r) + (-s.vy[0]) * (rx / r) - 0.5 * s.omega[0];  // physics.md
+      const double v_t = (-s.vx[0]) * (-ry / r) + (-s.vy[0]) * (rx / r) - 0.5 * s.omega[0];  // docs/model.md
       deviation = std::max(deviation, std::abs(v_t));
     } else {
       deviation = std::max(deviation, std::abs(1.0 - s.y[0] - eq));
