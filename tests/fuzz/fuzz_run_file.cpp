@@ -1,6 +1,7 @@
 // Fuzz target: bytes -> a file -> the readers of what `granflow run` writes:
 // read_run_file (granflow energy, analyze, --resume of a killed run),
-// read_snapshot_positions, read_snapshot_frames (what --resume copies), and the checkpoint path of --resume
+// read_snapshot_positions, read_snapshot_frames (what --resume copies),
+// FrameReader (export, snapshot, movie), and the checkpoint path of --resume
 // (read_checkpoint_info, parse_scene_text of its scene, restore_checkpoint, a
 // step). HDF5 itself is not instrumented: what is fuzzed is what granflow does
 // with whatever HDF5 hands back.
@@ -26,6 +27,7 @@
 
 #include "libsim/core/errors.hpp"
 #include "libsim/io/checkpoint.hpp"
+#include "libsim/io/frames.hpp"
 #include "libsim/io/h5.hpp"
 #include "libsim/io/run_file.hpp"
 #include "libsim/run/run.hpp"
@@ -86,6 +88,16 @@ void try_run_file(const std::string& path) {
         expect_names_file(e, path, "read_snapshot_positions");
       }
     }
+  }
+  // The exports, pictures and movies read frames through FrameReader.
+  try {
+    const sim::FrameReader frames(path);
+    if (frames.frames() > 0) {
+      (void)frames.frame(0);
+      (void)frames.frame(frames.frames() - 1);
+    }
+  } catch (const sim::InputError& e) {
+    expect_names_file(e, path, "FrameReader");
   }
   // --resume of a killed run before its first checkpoint starts over from this;
   // after one, it copies the frames the checkpoint counts.
