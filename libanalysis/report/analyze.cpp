@@ -453,6 +453,14 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
         break;
     }
   }
+  // A state still rising or falling has no class yet: the class verdict says
+  // "transient" and nothing is called clustered (the hook of the class module).
+  if (f.available && f.state == "transient" && fc.available) {
+    fc.evidence.insert(fc.evidence.begin(), "the class would be " + fc.verdict + ", but mean E is " + f.why);
+    fc.verdict = to_string(FlowClass::transient);
+    if (cv.available) cv.clustered = false;
+    if (on.available) on.before_reference = false;
+  }
   return rep;
 }
 

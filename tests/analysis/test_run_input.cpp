@@ -162,3 +162,33 @@ TEST(AnalyzeInput, ClusterThatFormsAndDissolvesIsReportedDissolved) {
   EXPECT_EQ(ens.cluster_observed, (std::vector<int>{1, 1}));
   EXPECT_DOUBLE_EQ(ens.cluster_median.median, 900.0);
 }
+
+// A state still changing has no class yet: with mean E rising steadily the
+// class verdict is "transient" and the run is not called clustered, whatever
+// the density structure would say.
+TEST(AnalyzeInput, StillRisingMeanEGivesTheClassTransient) {
+  RunData d = good();
+  d.energy_time.clear();
+  d.mean_E.clear();
+  d.crossing_time.clear();
+  d.crossing_particle.clear();
+  d.crossing_direction.clear();
+  for (int k = 0; k <= 4000; ++k) {
+    d.energy_time.push_back(k);
+    d.mean_E.push_back(5.0 + 0.01 * k + 0.2 * ((k * 7) % 5));  // +40 over the run, noise of 0.3
+  }
+  for (int k = 1; k < 8000; ++k) {  // a crossing every 0.5, particles 1..20 in turn
+    d.crossing_time.push_back(0.5 * k);
+    d.crossing_particle.push_back(1 + k % 20);
+    d.crossing_direction.push_back(1);
+  }
+  d.scene["scene.t_end"] = "4000";
+  const auto s = rep::analyze_run(rep::run_input(d)).summary;
+  ASSERT_TRUE(s.flow.available) << s.flow.missing;
+  EXPECT_EQ(s.flow.state, "transient") << s.flow.why;
+  ASSERT_TRUE(s.flow_class.available) << s.flow_class.missing;
+  EXPECT_EQ(s.flow_class.verdict, "transient");
+  ASSERT_FALSE(s.flow_class.evidence.empty());
+  EXPECT_EQ(s.flow_class.evidence[0].rfind("the class would be ", 0), 0u) << s.flow_class.evidence[0];
+  EXPECT_FALSE(s.clustering.clustered);
+}
