@@ -102,7 +102,11 @@ RunInput run_input(sim::RunData d) {
   for (std::size_t i = 0; i < r.crossing_time.size(); ++i) {
     const std::string which = "crossing " + std::to_string(i) + " (t = " + sim::format_number(r.crossing_time[i]) + ")";
     if (!std::isfinite(r.crossing_time[i])) throw damaged(which + " has a non-finite time");
-    if (i > 0 && r.crossing_time[i] < r.crossing_time[i - 1])
+    // Within one recorded step the log holds its crossings in disk order, each
+    // at its interpolated time: those may be out of time order (by less than
+    // the step); across steps they may not.
+    const bool same_step = d.crossing_step.size() == r.crossing_time.size() && d.crossing_step[i] == d.crossing_step[i - (i > 0)];
+    if (i > 0 && r.crossing_time[i] < r.crossing_time[i - 1] && !same_step)
       throw damaged(which + " comes before crossing " + std::to_string(i - 1) + " (t = " +
                     sim::format_number(r.crossing_time[i - 1]) + "): crossing times are not sorted");
     if (d.crossing_direction[i] != 1 && d.crossing_direction[i] != -1)
@@ -111,8 +115,21 @@ RunInput run_input(sim::RunData d) {
       throw damaged(which + " names particle " + std::to_string(d.crossing_particle[i]) + ", not one of 1.." +
                     std::to_string(r.n));
   }
-  r.crossing_particle.assign(d.crossing_particle.begin(), d.crossing_particle.end());
-  r.crossing_direction.assign(d.crossing_direction.begin(), d.crossing_direction.end());
+  // The analysis takes the crossings in time order: sorted (stably, so that
+  // ties keep the log's order and the result its bits).
+  std::vector<std::size_t> order(r.crossing_time.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return r.crossing_time[a] < r.crossing_time[b]; });
+  std::vector<double> sorted_time(order.size());
+  r.crossing_particle.resize(order.size());
+  r.crossing_direction.resize(order.size());
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    sorted_time[j] = r.crossing_time[order[j]];
+    r.crossing_particle[j] = static_cast<int>(d.crossing_particle[order[j]]);
+    r.crossing_direction[j] = static_cast<int>(d.crossing_direction[order[j]]);
+  }
+  r.crossing_time = std::move(sorted_time);
   if (!r.crossing_time.empty()) r.t_reached = std::max(r.t_reached, r.crossing_time.back());
 
   r.snapshot_time = std::move(d.snapshot_time);

@@ -2,6 +2,7 @@
 // every output, on run data built here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -191,4 +192,23 @@ TEST(AnalyzeInput, StillRisingMeanEGivesTheClassTransient) {
   ASSERT_FALSE(s.flow_class.evidence.empty());
   EXPECT_EQ(s.flow_class.evidence[0].rfind("the class would be ", 0), 0u) << s.flow_class.evidence[0];
   EXPECT_FALSE(s.clustering.clustered);
+}
+
+// A real run's log: two disks crossing in the same step are logged in disk
+// order at their interpolated times, which may run backwards (the demo's
+// fig. 2 run at rho = 1 has such pairs). Accepted and put in time order;
+// times that run backwards across steps are still refused.
+TEST(RunInput, CrossingsOutOfOrderWithinOneStepAreSortedAcrossStepsRefused) {
+  RunData d = good();
+  d.crossing_step.clear();
+  for (double t : d.crossing_time) d.crossing_step.push_back(std::llround(t / 1e-4));
+  std::swap(d.crossing_time[10], d.crossing_time[11]);  // 5.5 before 6.0 ...
+  d.crossing_step[10] = d.crossing_step[11];           // ... both logged at the same step
+  const auto particle_at_6 = d.crossing_particle[10];
+  const rep::RunInput in = rep::run_input(d);
+  EXPECT_TRUE(std::is_sorted(in.crossing_time.begin(), in.crossing_time.end()));
+  EXPECT_EQ(in.crossing_time[11], 6.0);
+  EXPECT_EQ(in.crossing_particle[11], particle_at_6);  // the particle moved with its time
+  d.crossing_step[10] = d.crossing_step[11] - 1;       // across steps: damaged
+  EXPECT_NE(refusal(d).find("crossing times are not sorted"), std::string::npos) << refusal(d);
 }
