@@ -489,8 +489,12 @@ RunData read_run_file(const std::string& path) {
     d.snapshot_step = h5::read_ints(p, "step", {{}, b.frames});
     d.snapshot_time = h5::read_doubles(p, "time", {{}, b.frames});
     const auto frames = h5::dims_of(p, "value", {{static_cast<hsize_t>(b.n), 2}, b.frames});
-    if (frames[0] < d.snapshot_step.size())
-      throw InputError("particles/all/position holds fewer frames than its steps list (damaged run file)");
+    // A writer appends steps, times and then values: a run killed mid-flush
+    // leaves the list of steps ahead, and the frames are those with values.
+    if (frames[0] < d.snapshot_step.size()) {
+      d.snapshot_step.resize(frames[0]);
+      d.snapshot_time.resize(std::min<std::size_t>(d.snapshot_time.size(), frames[0]));
+    }
     if (h5::exists(f, "final_state")) {
       h5::Handle s = h5::open_group(f, "final_state");
       const h5::Shape per_disk{{}, b.n};

@@ -131,3 +131,23 @@ TEST(RunFile, HostileFilesGetTheirExactMessage) {
   read_error(path);
   EXPECT_EQ(std::filesystem::last_write_time(path), again);
 }
+
+// A run killed mid-flush: the writer appends steps and times before values,
+// so its .partial may list a snapshot whose values never reached the file.
+// The reader takes the frames that have values (this happened in a kill test).
+TEST(RunFile, AStepListAheadOfTheValuesGivesTheFramesWithValues) {
+  const std::string dir = test::temp_dir("ahead");
+  const std::string path = run_to(dir, "ahead", "--set output.snapshot_every=0.25 --set scene.n_s=5 --set scene.n=3");
+  const std::size_t frames = sim::read_run_file(path).snapshot_step.size();
+  ASSERT_GT(frames, 1u);
+  {
+    sim::h5::Handle f = sim::h5::open_file_rw(path);
+    // The last frame's values cut off: its step and time stay listed.
+    sim::h5::Handle d(H5Dopen2(f, "particles/all/position/value", H5P_DEFAULT), H5Dclose);
+    const hsize_t dims[3] = {frames - 1, 3, 2};
+    ASSERT_GE(H5Dset_extent(d, dims), 0);
+  }
+  const sim::RunData d = sim::read_run_file(path);
+  EXPECT_EQ(d.snapshot_step.size(), frames - 1);
+  EXPECT_EQ(d.snapshot_time.size(), frames - 1);
+}
