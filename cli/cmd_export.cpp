@@ -44,15 +44,9 @@ int cmd_export(const std::vector<std::string>& args) {
   std::string run_path, format, out;
   opts.add_options()("help,h", "this help")("format", po::value(&format), "xdmf | lammps-dump | extxyz")(
       "output,o", po::value(&out), "file to write")("force", "replace an existing output file");
-  po::options_description hidden;
-  hidden.add_options()("run", po::value(&run_path));
-  po::positional_options_description pos;
-  pos.add("run", 1);
-  const po::variables_map vm = parse_command_line(args, opts, hidden, pos);
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
+  const auto parsed = parse_run_command(args, opts, run_path);
+  if (!parsed) return 0;  // --help
+  const po::variables_map& vm = *parsed;
   if (run_path.empty()) throw sim::InputError("no run file given (granflow export RUN.h5 --format ... -o PATH)");
   if (format.empty()) throw sim::InputError("missing --format (xdmf, lammps-dump or extxyz)");
   if (format != "xdmf" && format != "lammps-dump" && format != "extxyz")

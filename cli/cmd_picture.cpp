@@ -74,15 +74,9 @@ int cmd_snapshot(const std::vector<std::string>& args) {
       "output,o", po::value(&out), "picture to write: .png or .svg")(
       "colour", po::value(&colour)->default_value("speed"), "what the colour shows: speed, vx, vy or omega")(
       "force", "replace an existing picture");
-  po::options_description hidden;
-  hidden.add_options()("run", po::value(&run_path));
-  po::positional_options_description pos;
-  pos.add("run", 1);
-  const po::variables_map vm = parse_command_line(args, opts, hidden, pos);
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
+  const auto parsed = parse_run_command(args, opts, run_path);
+  if (!parsed) return 0;  // --help
+  const po::variables_map& vm = *parsed;
   if (out.empty()) throw sim::InputError("missing -o FILE.png or FILE.svg");
   const std::string ext = extension_of(out);
   if (ext != ".png" && ext != ".svg") throw sim::InputError("-o " + out + ": the picture must end in .png or .svg");
@@ -124,15 +118,9 @@ int cmd_movie(const std::vector<std::string>& args) {
       "every", po::value(&every)->default_value(1), "use every k-th snapshot frame")(
       "colour", po::value(&colour)->default_value("speed"), "what the colour shows: speed, vx, vy or omega")(
       "force", "replace an existing movie");
-  po::options_description hidden;
-  hidden.add_options()("run", po::value(&run_path));
-  po::positional_options_description pos;
-  pos.add("run", 1);
-  const po::variables_map vm = parse_command_line(args, opts, hidden, pos);
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
+  const auto parsed = parse_run_command(args, opts, run_path);
+  if (!parsed) return 0;  // --help
+  const po::variables_map& vm = *parsed;
   if (out.empty()) throw sim::InputError("missing -o FILE.gif");
   const std::string ext = extension_of(out);
   if (ext == ".mp4") throw sim::InputError("-o " + out + ": mp4 is not written yet; make a .gif");

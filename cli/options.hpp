@@ -2,6 +2,8 @@
 // Command-line parsing shared by the subcommands: Boost.Program_options with
 // its errors turned into InputError (exit 2) naming the bad option.
 #include <boost/program_options.hpp>
+#include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,25 @@ inline boost::program_options::variables_map parse_command_line(
     po::notify(vm);
   } catch (const po::error& e) {
     throw sim::InputError(e.what());
+  }
+  return vm;
+}
+
+// A subcommand whose one positional argument is a run file (export, snapshot,
+// movie): parses into `run_path`; on --help prints `visible` and returns
+// nullopt (the command then returns 0).
+inline std::optional<boost::program_options::variables_map> parse_run_command(
+    const std::vector<std::string>& args, const boost::program_options::options_description& visible,
+    std::string& run_path) {
+  namespace po = boost::program_options;
+  po::options_description hidden;
+  hidden.add_options()("run", po::value(&run_path));
+  po::positional_options_description pos;
+  pos.add("run", 1);
+  po::variables_map vm = parse_command_line(args, visible, hidden, pos);
+  if (vm.count("help")) {
+    std::cout << visible;
+    return std::nullopt;
   }
   return vm;
 }

@@ -6,14 +6,12 @@
 #include <exception>
 #include <stdexcept>
 
+#include "libsim/core/format.hpp"
+
 namespace granflow::analysis {
 
 namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double x) { return sim::format_4g(x); }
 }  // namespace
 
 FlowAnalysis analyse_flow(const CrossingEvents& ev, double t0, double t1, std::size_t n, double L,

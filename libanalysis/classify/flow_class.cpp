@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "libsim/core/format.hpp"
+
 namespace granflow::analysis {
 
 const char* to_string(FlowClass c) {
@@ -18,11 +20,7 @@ const char* to_string(FlowClass c) {
 }
 
 namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double x) { return sim::format_4g(x); }
 }  // namespace
 
 Classification classify_flow(const ClassInput& in, const ClassifyOptions& o) {

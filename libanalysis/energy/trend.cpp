@@ -11,6 +11,7 @@
 #include <gsl/gsl_multifit.h>
 #include <gsl/gsl_statistics_double.h>
 
+#include "libsim/core/format.hpp"
 #include "libanalysis/spectra/autocorrelation.hpp"
 
 namespace granflow::analysis {
@@ -26,11 +27,7 @@ std::string to_string(Trend t) {
 }
 
 namespace {
-std::string g4(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string g4(double x) { return sim::format_4g(x); }
 // a + b u + c u^2 by least squares in the centred, scaled time u (for
 // conditioning; c is then the bend over the record), GSL's multifit, whose
 // covariance comes from the residual scatter. Returns {a, b, c, sd(c)}.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "libsim/core/format.hpp"
 #include "libanalysis/flux/flux_spectrum.hpp"
 #include "libanalysis/onset/onset.hpp"
 
@@ -16,11 +17,7 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string num(double x) { return sim::format_4g(x); }
 
 // Mean E rose in each of three steps between four equal windows over the
 // second half of [t_begin, t_end], each step beyond two combined standard

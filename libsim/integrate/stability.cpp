@@ -55,11 +55,7 @@ void balance(Eigen::MatrixXd& m) {
   }
 }
 
-std::string g4(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
+std::string g4(double x) { return sim::format_4g(x); }
 
 }  // namespace
 
