@@ -10,6 +10,7 @@ add_library(granflow_sim
   integrate/velocity_verlet.cpp
   integrate/registry.cpp
   run/compose.cpp
+  run/free_flight.cpp
   run/run.cpp
   run/throughput.cpp
   study/accuracy.cpp

@@ -39,60 +39,67 @@ class BaseTerm final : public ForceTerm {
     }
   }
 
-  void add(const State& s, Accel& a, [[maybe_unused]] std::int64_t step) override {
-    const std::size_t n = s.size();
-    const double spacing = base_.spacing();
-    for (std::size_t i = 0; i < n; ++i) {
-      const double yi = s.y[i];
-      if (yi >= RoughBase::reach()) continue;  // most disks are in flight: one compare
-      const double xi = s.x[i];
-      const std::int64_t k0 = base_.left_of(xi);
-      double fx = 0.0, fy = 0.0, torque = 0.0;
-      [[maybe_unused]] double u_new[2] = {0.0, 0.0};
-      [[maybe_unused]] bool touched[2] = {false, false};
-      for (int c = 0; c < 2; ++c) {
-        const double rx = static_cast<double>(k0 + c) * spacing - xi;  // r_ij = r_glued - r_i
-        const double ry = -yi;
-        const double r2 = rx * rx + ry * ry;
-        if (r2 >= kDiameter * kDiameter) continue;
-        double u = 0.0;
-        [[maybe_unused]] int key = 0;
-        if constexpr (Law::kHistory) {
-          key = base_.wrap(k0 + c);
-          for (int slot = 0; slot < 2; ++slot)
-            if (key_[2 * i + slot] == key && last_[2 * i + slot] == step - 1) u = u_t_[2 * i + slot];
-        }
-        double omega_sum = 0.0;
-        if constexpr (Law::kSpin) omega_sum = s.omega[i];
-        const contact::ContactForce f = contact::evaluate(law_, rx, ry, r2, -s.vx[i], -s.vy[i], omega_sum, u);
-        fx += f.fx;
-        fy += f.fy;
-        torque += f.torque;
-        ++stats_.contacts;
-        stats_.max_overlap = std::max(stats_.max_overlap, f.overlap);
-        if constexpr (Law::kHistory) {
-          u_new[c] = u;
-          touched[c] = true;
-        }
-      }
-      if constexpr (Law::kHistory) {
-        for (int c = 0; c < 2; ++c) {
-          if (touched[c]) {
-            key_[2 * i + c] = base_.wrap(k0 + c);
-            u_t_[2 * i + c] = u_new[c];
-            last_[2 * i + c] = step;
-          } else {
-            key_[2 * i + c] = -1;
-          }
-        }
-      }
-      a.ax[i] += fx / kMass;
-      a.ay[i] += fy / kMass;
-      if constexpr (Law::kSpin) a.alpha[i] += torque * kInvInertia;
-    }
+  void add(const State& s, Accel& a, std::int64_t step) override {
+    for (std::size_t i = 0, n = s.size(); i < n; ++i) add_one(s, a, step, i, nullptr);
+  }
+  void add_on(const State& s, Accel& a, std::int64_t step, const ActiveDisks& active) override {
+    active.disks.for_each([&](std::size_t i) { add_one(s, a, step, i, active.touched); });
   }
 
  private:
+  void add_one(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i, std::uint8_t* touched_mark) {
+    const double yi = s.y[i];
+    if (yi >= RoughBase::reach()) return;  // most disks are in flight: one compare
+    const double spacing = base_.spacing();
+    const double xi = s.x[i];
+    const std::int64_t k0 = base_.left_of(xi);
+    double fx = 0.0, fy = 0.0, torque = 0.0;
+    [[maybe_unused]] double u_new[2] = {0.0, 0.0};
+    [[maybe_unused]] bool touched[2] = {false, false};
+    bool any = false;
+    for (int c = 0; c < 2; ++c) {
+      const double rx = static_cast<double>(k0 + c) * spacing - xi;  // r_ij = r_glued - r_i
+      const double ry = -yi;
+      const double r2 = rx * rx + ry * ry;
+      if (r2 >= kDiameter * kDiameter) continue;
+      double u = 0.0;
+      [[maybe_unused]] int key = 0;
+      if constexpr (Law::kHistory) {
+        key = base_.wrap(k0 + c);
+        for (int slot = 0; slot < 2; ++slot)
+          if (key_[2 * i + slot] == key && last_[2 * i + slot] == step - 1) u = u_t_[2 * i + slot];
+      }
+      double omega_sum = 0.0;
+      if constexpr (Law::kSpin) omega_sum = s.omega[i];
+      const contact::ContactForce f = contact::evaluate(law_, rx, ry, r2, -s.vx[i], -s.vy[i], omega_sum, u);
+      fx += f.fx;
+      fy += f.fy;
+      torque += f.torque;
+      any = true;
+      ++stats_.contacts;
+      stats_.max_overlap = std::max(stats_.max_overlap, f.overlap);
+      if constexpr (Law::kHistory) {
+        u_new[c] = u;
+        touched[c] = true;
+      }
+    }
+    if constexpr (Law::kHistory) {
+      for (int c = 0; c < 2; ++c) {
+        if (touched[c]) {
+          key_[2 * i + c] = base_.wrap(k0 + c);
+          u_t_[2 * i + c] = u_new[c];
+          last_[2 * i + c] = step;
+        } else {
+          key_[2 * i + c] = -1;
+        }
+      }
+    }
+    if (any && touched_mark) touched_mark[i] = 1;
+    a.ax[i] += fx / kMass;
+    a.ay[i] += fy / kMass;
+    if constexpr (Law::kSpin) a.alpha[i] += torque * kInvInertia;
+  }
+
   Law law_;
   RoughBase base_;
   ContactStats stats_;

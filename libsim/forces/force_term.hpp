@@ -7,10 +7,21 @@
 #include <memory>
 #include <string>
 
+#include "libsim/state/disk_range.hpp"
 #include "libsim/state/named_array.hpp"
 #include "libsim/state/state.hpp"
 
 namespace granflow::sim {
+
+// The disks being stepped while the others are in free flight: a force term
+// acts on these only, and on a pair only when both of its disks are here (a disk
+// in free flight touches nothing: the free-flight schedule guarantees it).
+// Every disk a term finds in contact is marked in `touched`.
+struct ActiveDisks {
+  DiskRange disks;
+  const std::uint8_t* is_active = nullptr;  // per disk, 1 if in `disks`
+  std::uint8_t* touched = nullptr;          // per disk, set to 1 on contact
+};
 
 struct ContactStats {
   std::int64_t contacts = 0;       // touching contacts evaluated
@@ -25,6 +36,8 @@ class ForceTerm {
   // `step` is the index of the step being computed: a history entry last
   // touched at step - 1 is a contact that goes on; anything older has ended.
   virtual void add(const State& s, Accel& a, std::int64_t step) = 0;
+  // The same on the active disks only; the arithmetic per contact is that of add().
+  virtual void add_on(const State& s, Accel& a, std::int64_t step, const ActiveDisks& active) = 0;
   virtual const ContactStats& stats() const = 0;
   virtual void reset_stats() = 0;
   // Histories saved and put back around an evaluation that must not advance

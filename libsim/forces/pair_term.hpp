@@ -89,6 +89,58 @@ class PairTerm final : public ForceTerm {
     stats_.max_overlap = max_overlap;
   }
 
+  // Pairs with both disks active, row by row of the active disks (owner order,
+  // then the row's increasing j: a fixed order). The list is brought up to date
+  // by the free-flight schedule, which alone knows every disk's position.
+  void add_on(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, const ActiveDisks& active) override {
+    const double L = list_.L(), half = 0.5 * L;
+    const std::uint32_t* __restrict row = list_.row_start().data();
+    const std::uint32_t* __restrict nbr = list_.neighbour().data();
+    const double* __restrict x = s.x.data();
+    const double* __restrict y = s.y.data();
+    [[maybe_unused]] double* u_t = list_.u_t().data();
+    [[maybe_unused]] std::int64_t* last = list_.last_touch().data();
+    double max_overlap = stats_.max_overlap;
+    std::int64_t contacts = 0;
+    if (list_.rows() != s.size()) return;  // no list yet: only before the first build
+    active.disks.for_each([&](std::size_t i) {
+      for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
+        const std::uint32_t j = nbr[e];
+        if (!active.is_active[j]) continue;
+        double rx = x[j] - x[i];
+        rx = rx > half ? rx - L : rx;
+        rx = rx < -half ? rx + L : rx;
+        const double ry = y[j] - y[i];
+        const double r2 = rx * rx + ry * ry;
+        if (r2 >= kDiameter * kDiameter) continue;
+        double u = 0.0;
+        if constexpr (Law::kHistory) u = (last[e] == step - 1) ? u_t[e] : 0.0;
+        double omega_sum = 0.0;
+        if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
+        const contact::ContactForce f =
+            contact::evaluate(law_, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum, u);
+        if constexpr (Law::kHistory) {
+          u_t[e] = u;
+          last[e] = step;
+        }
+        a.ax[i] += f.fx / kMass;
+        a.ay[i] += f.fy / kMass;
+        a.ax[j] -= f.fx / kMass;
+        a.ay[j] -= f.fy / kMass;
+        if constexpr (Law::kSpin) {
+          a.alpha[i] += f.torque * kInvInertia;
+          a.alpha[j] += f.torque * kInvInertia;
+        }
+        active.touched[i] = 1;
+        active.touched[j] = 1;
+        ++contacts;
+        max_overlap = std::max(max_overlap, f.overlap);
+      }
+    });
+    stats_.contacts += contacts;
+    stats_.max_overlap = max_overlap;
+  }
+
  private:
   Law law_;
   PairList list_;

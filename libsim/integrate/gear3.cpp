@@ -34,23 +34,27 @@ void Gear3::start() {
   }
 }
 
-void Gear3::predict(double dt) {
+// One body per step half, shared by the all-disk loop (which vectorises) and
+// the index loop, so a disk gets the same bits either way.
+void Gear3::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
+void Gear3::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
+
+void Gear3::predict(double dt, const DiskRange& disks) {
   const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     double* __restrict q = channels_[c].q;
     double* __restrict v = channels_[c].v;
     double* __restrict a = a_[c].data();
     const double* __restrict j = j_[c].data();
-    const std::size_t n = a_[c].size();
-    for (std::size_t i = 0; i < n; ++i) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
+    disks.for_each([&](std::size_t i) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
       q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
       v[i] += dt * a[i] + h2 * j[i];
       a[i] += dt * j[i];
-    }
+    });
   }
 }
 
-void Gear3::correct(double dt) {
+void Gear3::correct(double dt, const DiskRange& disks) {
   const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     double* __restrict q = channels_[c].q;
@@ -58,15 +62,20 @@ void Gear3::correct(double dt) {
     const double* __restrict a_new = channels_[c].a;
     double* __restrict a = a_[c].data();
     double* __restrict j = j_[c].data();
-    const std::size_t n = a_[c].size();
-    for (std::size_t i = 0; i < n; ++i) {  // FLOPS: 7
+    disks.for_each([&](std::size_t i) {  // FLOPS: 7
       const double da = a_new[i] - a[i];
       q[i] += kq * da;
       v[i] += kv * da;
       a[i] = a_new[i];
       j[i] += kj * da;
-    }
+    });
   }
+}
+
+bool Gear3::in_free_flight(std::size_t i, std::span<const double> g) const {
+  for (std::size_t c = 0; c < channels_.size(); ++c)
+    if (a_[c][i] != g[c] || j_[c][i] != 0.0) return false;
+  return true;
 }
 
 std::vector<std::pair<std::string, std::vector<double>*>> Gear3::own_arrays() {

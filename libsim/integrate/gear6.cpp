@@ -45,7 +45,10 @@ void Gear6::start() {
   }
 }
 
-void Gear6::predict(double dt) {
+void Gear6::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
+void Gear6::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
+
+void Gear6::predict(double dt, const DiskRange& disks) {
   const double h1 = dt, h2 = dt * dt / 2.0, h3 = h2 * dt / 3.0, h4 = h3 * dt / 4.0, h5 = h4 * dt / 5.0;
   for (std::size_t ch = 0; ch < channels_.size(); ++ch) {
     double* __restrict q = channels_[ch].q;
@@ -54,18 +57,17 @@ void Gear6::predict(double dt) {
     double* __restrict b = b_[ch].data();
     double* __restrict c = c_[ch].data();
     const double* __restrict e = e_[ch].data();
-    const std::size_t n = a_[ch].size();
-    for (std::size_t i = 0; i < n; ++i) {  // Taylor (Pascal-triangle) predictor; FLOPS: 28
+    disks.for_each([&](std::size_t i) {  // Taylor (Pascal-triangle) predictor; FLOPS: 28
       q[i] += h1 * v[i] + h2 * a[i] + h3 * b[i] + h4 * c[i] + h5 * e[i];
       v[i] += h1 * a[i] + h2 * b[i] + h3 * c[i] + h4 * e[i];
       a[i] += h1 * b[i] + h2 * c[i] + h3 * e[i];
       b[i] += h1 * c[i] + h2 * e[i];
       c[i] += h1 * e[i];
-    }
+    });
   }
 }
 
-void Gear6::correct(double dt) {
+void Gear6::correct(double dt, const DiskRange& disks) {
   // Unscaled: x^(k) += c_k (k! / dt^k) (dt^2 / 2) (a_new - a_p).
   const double kq = c0_ * dt * dt / 2.0, kv = c1 * dt / 2.0, kb = c3 * 3.0 / dt, kc = c4 * 12.0 / (dt * dt),
                ke = c5 * 60.0 / (dt * dt * dt);
@@ -77,8 +79,7 @@ void Gear6::correct(double dt) {
     double* __restrict b = b_[ch].data();
     double* __restrict c = c_[ch].data();
     double* __restrict e = e_[ch].data();
-    const std::size_t n = a_[ch].size();
-    for (std::size_t i = 0; i < n; ++i) {  // FLOPS: 11
+    disks.for_each([&](std::size_t i) {  // FLOPS: 11
       const double da = a_new[i] - a[i];
       q[i] += kq * da;
       v[i] += kv * da;
@@ -86,8 +87,14 @@ void Gear6::correct(double dt) {
       b[i] += kb * da;
       c[i] += kc * da;
       e[i] += ke * da;
-    }
+    });
   }
+}
+
+bool Gear6::in_free_flight(std::size_t i, std::span<const double> g) const {
+  for (std::size_t ch = 0; ch < channels_.size(); ++ch)
+    if (a_[ch][i] != g[ch] || b_[ch][i] != 0.0 || c_[ch][i] != 0.0 || e_[ch][i] != 0.0) return false;
+  return true;
 }
 
 std::vector<std::pair<std::string, std::vector<double>*>> Gear6::own_arrays() {

@@ -17,11 +17,13 @@ class Gear6 final : public Integrator {
   void start() override;
   void predict(double dt) override;
   void correct(double dt) override;
+  void predict(double dt, const DiskRange& disks) override;
+  void correct(double dt, const DiskRange& disks) override;
+  bool in_free_flight(std::size_t i, std::span<const double> g) const override;
   std::vector<std::pair<std::string, std::vector<double>*>> own_arrays() override;
 
  private:
   double c0_;
-  std::vector<Channel> channels_;
   // Per channel: acceleration and its first three time derivatives.
   std::vector<std::vector<double>> a_, b_, c_, e_;
 };

@@ -8,12 +8,14 @@
 // Adding an integrator is a new file with a class like these and one line in
 // the table of integrate/registry.cpp.
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "libsim/state/disk_range.hpp"
 #include "libsim/state/state.hpp"
 
 namespace granflow::sim {
@@ -37,9 +39,31 @@ class Integrator {
   virtual void start() = 0;
   virtual void predict(double dt) = 0;
   virtual void correct(double dt) = 0;
+  // The same on some disks only (the others are in free flight and untouched).
+  // Per disk the arithmetic is that of the all-disk calls.
+  virtual void predict(double dt, const DiskRange& disks) = 0;
+  virtual void correct(double dt, const DiskRange& disks) = 0;
+  // True when disk i's own integrator state is that of free flight under the
+  // constant accelerations g (one per channel): a step then moves it on the
+  // parabola q + dt v + dt^2 g / 2 and nothing else changes. gear3 reaches it
+  // two steps after a contact ends (its da/dt is then exactly zero), Verlet one
+  // step after; gear6 only when its higher derivatives have decayed to zero.
+  virtual bool in_free_flight(std::size_t i, std::span<const double> g) const = 0;
+  // Disk i advanced k free-flight steps in one jump: the exact parabola (equal
+  // to k steps up to round-off), on q and v of every channel.
+  void advance_free(std::size_t i, std::int64_t k, double dt, std::span<const double> g);
   // The integrator's own state, for checkpoints: named arrays, one per channel and derivative.
   virtual std::vector<std::pair<std::string, std::vector<double>*>> own_arrays() = 0;
+
+ protected:
+  std::vector<Channel> channels_;
 };
+
+// Free flight from (q, v) for a time tau under constant acceleration g.
+inline void parabola(double& q, double& v, double g, double tau) {
+  q += tau * v + 0.5 * tau * tau * g;
+  v += tau * g;
+}
 
 struct IntegratorEntry {
   std::string_view name;

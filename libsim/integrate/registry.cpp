@@ -28,3 +28,12 @@ std::unique_ptr<Integrator> make_integrator(std::string_view name) {
 }
 
 }  // namespace granflow::sim
+
+namespace granflow::sim {
+
+void Integrator::advance_free(std::size_t i, std::int64_t k, double dt, std::span<const double> g) {
+  const double tau = static_cast<double>(k) * dt;
+  for (std::size_t c = 0; c < channels_.size(); ++c) parabola(channels_[c].q[i], channels_[c].v[i], g[c], tau);
+}
+
+}  // namespace granflow::sim

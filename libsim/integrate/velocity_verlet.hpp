@@ -14,10 +14,12 @@ class VelocityVerlet final : public Integrator {
   void start() override;
   void predict(double dt) override;
   void correct(double dt) override;
+  void predict(double dt, const DiskRange& disks) override;
+  void correct(double dt, const DiskRange& disks) override;
+  bool in_free_flight(std::size_t i, std::span<const double> g) const override;
   std::vector<std::pair<std::string, std::vector<double>*>> own_arrays() override;
 
  private:
-  std::vector<Channel> channels_;
   std::vector<std::vector<double>> a_;  // acceleration of the previous step
 };
 

@@ -55,6 +55,15 @@ void fsync_path(const std::string& path) {
 
 std::string stats_name(std::size_t k) { return std::string("term").append(std::to_string(k)); }
 
+// The terms that keep statistics: the contact terms, numbered as before gravity
+// became a term of its own (so checkpoints keep their attribute names).
+std::vector<ForceTerm*> contact_terms(Run& run) {
+  std::vector<ForceTerm*> out;
+  for (auto& t : run.composition().terms)
+    if (t.get() != run.composition().gravity) out.push_back(t.get());
+  return out;
+}
+
 // The engine indexes the restored arrays without checks, so a damaged or crafted
 // checkpoint is refused here rather than found out by a step reading past an
 // array. What a checkpoint written by write_checkpoint always satisfies, by the
@@ -75,7 +84,7 @@ void check_restored(Run& run) {
       refuse(name, "holds " + std::to_string(size[name]) + " values where " + std::to_string(want) + " belong");
   };
   for (const auto& [name, k] : size) {
-    if (name.starts_with("state/") || name.starts_with("integrator/")) expect(name, n);
+    if (name.starts_with("state/") || name.starts_with("integrator/") || name.starts_with("flight/")) expect(name, n);
     if (name.starts_with("base/")) expect(name, 2 * n);  // two contact slots per disk
   }
   expect("pairs/x_ref", n);
@@ -121,7 +130,8 @@ void check_restored(Run& run) {
 // requires the exact sizes.
 std::uint64_t most_values(const std::string& name, const Scene& sc) {
   const RecordBounds b = record_bounds(sc);
-  if (name.starts_with("state/") || name.starts_with("integrator/") || name == "pairs/x_ref" || name == "pairs/y_ref")
+  if (name.starts_with("state/") || name.starts_with("integrator/") || name.starts_with("flight/") ||
+      name == "pairs/x_ref" || name == "pairs/y_ref")
     return b.n;
   if (name.starts_with("base/")) return 2 * b.n;
   if (name == "pairs/row_start") return b.n + 1;
@@ -143,7 +153,7 @@ void write_checkpoint(const std::string& path, Run& run, std::int64_t frames) {
     h5::write_attr(f, "scene_text", scene_text(run.scene()));
     h5::write_attr(f, "step", run.state().step);
     h5::write_attr(f, "frames", frames);
-    const auto& terms = run.composition().terms;
+    const auto terms = contact_terms(run);
     for (std::size_t k = 0; k < terms.size(); ++k) {
       h5::write_attr(f, stats_name(k) + ".contacts", terms[k]->stats().contacts);
       h5::write_attr(f, stats_name(k) + ".max_overlap", terms[k]->stats().max_overlap);
@@ -225,10 +235,10 @@ void restore_checkpoint(const std::string& path, Run& run) {
           a.ref);
     }
     check_restored(run);
-    run.state().step = h5::read_attr_int(f, "step");
+    run.raw_state().step = h5::read_attr_int(f, "step");
     if (run.state().step < 0 || run.state().step > run.scene().total_steps())
       throw InputError("step " + std::to_string(run.state().step) + " is outside the run (damaged checkpoint)");
-    auto& terms = run.composition().terms;
+    const auto terms = contact_terms(run);
     for (std::size_t k = 0; k < terms.size(); ++k) {
       ContactStats s;
       s.contacts = h5::read_attr_int(f, stats_name(k) + ".contacts");

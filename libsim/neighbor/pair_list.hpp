@@ -40,6 +40,9 @@ class PairList {
   double L() const { return L_; }
   double skin() const { return skin_; }
   int columns() const { return columns_; }
+  // Positions at the last build (the rebuild rule measures displacements from them).
+  const std::vector<double>& x_ref() const { return x_ref_; }
+  const std::vector<double>& y_ref() const { return y_ref_; }
 
   // Checkpoint support: the list, its histories and the positions of the last build.
   void collect_arrays(std::vector<NamedArray>& out, const std::string& prefix) {

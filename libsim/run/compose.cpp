@@ -6,6 +6,7 @@
 #include "libsim/contact/law.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/forces/base_term.hpp"
+#include "libsim/forces/gravity_term.hpp"
 #include "libsim/forces/pair_term.hpp"
 
 namespace granflow::sim {
@@ -37,6 +38,10 @@ Composition compose(const Scene& scene) {
   out.integrator = make_integrator(scene.integrator);
   if (!out.integrator) throw InputError("model.integrator = '" + scene.integrator + "': unknown integrator");
   const std::size_t n = static_cast<std::size_t>(scene.n);
+  if (scene.effects.gravity) {  // first: the sums of the contact forces start from it
+    out.terms.push_back(std::make_unique<GravityTerm>(scene.sin_theta));
+    out.gravity = out.terms.back().get();
+  }
   std::visit(
       [&](auto normal, auto tangential, auto spin) {
         using L = contact::Law<decltype(normal), decltype(tangential), decltype(spin)::value>;

@@ -17,6 +17,7 @@ class PairList;
 
 struct Composition {
   std::vector<std::unique_ptr<ForceTerm>> terms;
+  ForceTerm* gravity = nullptr;  // null without gravity
   ForceTerm* base = nullptr;   // null without the base effect
   ForceTerm* pairs = nullptr;  // null without pair contacts
   PairList* pair_list = nullptr;

@@ -1,9 +1,12 @@
 #include "libsim/run/run.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "libsim/core/errors.hpp"
+#include "libsim/forces/gravity_term.hpp"
 #include "libsim/scene/initial.hpp"
 
 namespace granflow::sim {
@@ -24,12 +27,21 @@ Run::Run(const Scene& scene) : scene_(scene) {
   const std::size_t n = state_.size();
   accel_.resize(n, state_.has_spin());
   composition_ = compose(scene_);
-  if (scene_.effects.gravity) {
-    g_x_ = scene_.sin_theta;
-    g_y_ = -std::sqrt(1.0 - scene_.sin_theta * scene_.sin_theta);
-  }
   composition_.integrator->bind(channels(), n);
   start_integrator();
+  jump_ = scene_.free_flight == FreeFlightMode::jump;
+  if (jump_) {
+    FreeFlight::Setup f;
+    f.dt = scene_.dt;
+    f.L = scene_.L();
+    f.x_f = scene_.flux_plane();
+    f.skin = scene_.skin;
+    f.base = composition_.base != nullptr;
+    const auto* gravity = dynamic_cast<const GravityTerm*>(composition_.gravity);
+    f.g = {gravity ? gravity->g_x() : 0.0, gravity ? gravity->g_y() : 0.0};
+    if (state_.has_spin()) f.g.push_back(0.0);  // nothing turns a free disk
+    flight_.bind(f, &state_, &accel_, composition_.integrator.get(), composition_.pair_list);
+  }
   energy_.tracked = scene_.track;
   crossings_.x_f = scene_.flux_plane();
   crossings_.L = scene_.L();
@@ -51,6 +63,7 @@ std::vector<NamedArray> Run::checkpoint_arrays() {
     out.push_back({"state/omega", &state_.omega});
   }
   for (auto& [name, array] : composition_.integrator->own_arrays()) out.push_back({"integrator/" + name, array});
+  if (jump_) flight_.collect_arrays(out);
   if (composition_.base) composition_.base->collect_arrays(out, "base/");
   if (composition_.pairs) composition_.pairs->collect_arrays(out, "pairs/");
   out.push_back({"energy/step", &energy_.step});
@@ -74,6 +87,8 @@ void Run::rebind_after_restore() {
   own = composition_.integrator->own_arrays();
   for (std::size_t k = 0; k < own.size(); ++k) *own[k].second = saved[k];
   x_prev_.resize(n);
+  if (jump_) flight_.restore();
+  view_step_ = -1;
 }
 
 void Run::start_integrator() {
@@ -97,19 +112,32 @@ void Run::adopt(const State& other) {
   }
   state_.step = other.step;
   start_integrator();
+  if (jump_) flight_.reset();
+  view_step_ = -1;
+}
+
+const State& Run::state() const {
+  if (!jump_ || flight_.free_count() == 0) return state_;
+  if (view_step_ != state_.step) {
+    flight_.fill_view(view_, state_.step);
+    view_step_ = state_.step;
+  }
+  return view_;
 }
 
 void Run::compute_forces(std::int64_t step_index) {
-  const std::size_t n = state_.size();
-  for (std::size_t i = 0; i < n; ++i) {  // gravity costs nothing: the sums start from it
-    accel_.ax[i] = g_x_;
-    accel_.ay[i] = g_y_;
-  }
+  for (double& a : accel_.ax) a = 0.0;
+  for (double& a : accel_.ay) a = 0.0;
   for (double& a : accel_.alpha) a = 0.0;
   for (auto& t : composition_.terms) t->add(state_, accel_, step_index);
 }
 
-void Run::step() {
+void Run::step(std::int64_t limit) {
+  if (jump_) step_active(limit);
+  else step_all();
+}
+
+void Run::step_all() {
   const std::int64_t next = state_.step + 1;
   const double dt = scene_.dt, L = scene_.L();
   x_prev_ = state_.x;
@@ -131,8 +159,54 @@ void Run::step() {
   }
 }
 
+void Run::step_active(std::int64_t limit) {
+  view_step_ = -1;
+  const auto active = flight_.active();
+  if (active.empty()) {
+    // Nothing touches anything: the clock jumps to the next wake (or the limit).
+    const std::int64_t target = std::min(limit, flight_.next_wake());
+    state_.step = std::max(target, state_.step + 1);
+    ++flight_.counters().clock_jumps;
+    flight_.wake_due(state_.step);
+    return;
+  }
+  const std::int64_t next = state_.step + 1;
+  const double dt = scene_.dt, L = scene_.L();
+  const DiskRange disks = DiskRange::of(active);
+  double* x = state_.x.data();
+  disks.for_each([&](std::size_t i) { x_prev_[i] = x[i]; });
+  composition_.integrator->predict(dt, disks);
+  std::uint8_t* touched = flight_.touched();
+  const bool spin = state_.has_spin();
+  disks.for_each([&](std::size_t i) {
+    accel_.ax[i] = 0.0;
+    accel_.ay[i] = 0.0;
+    if (spin) accel_.alpha[i] = 0.0;
+    touched[i] = 0;
+  });
+  const ActiveDisks on{disks, flight_.is_active(), touched};
+  for (auto& t : composition_.terms) t->add_on(state_, accel_, next, on);
+  composition_.integrator->correct(dt, disks);
+  state_.step = next;
+  const double x_f = crossings_.x_f;
+  std::int64_t in_contact = 0;
+  disks.for_each([&](std::size_t i) {
+    double xi = x[i];
+    xi += xi < 0.0 ? L : 0.0;
+    xi -= xi >= L ? L : 0.0;
+    x[i] = xi;
+    if ((x_prev_[i] < x_f) != (xi < x_f)) crossings_.check_move(i, x_prev_[i], xi, next, dt);
+    in_contact += touched[i];
+  });
+  auto& c = flight_.counters();
+  c.active_disk_steps += static_cast<std::int64_t>(active.size());
+  c.contact_disk_steps += in_contact;
+  flight_.after_step(next);
+}
+
 void Run::advance(std::int64_t k) {
-  for (std::int64_t s = 0; s < k; ++s) step();
+  const std::int64_t end = state_.step + k;
+  while (state_.step < end) step(end);
 }
 
 double Run::max_overlap() const {
@@ -172,24 +246,31 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   auto last_report = std::chrono::steady_clock::now(), last_checkpoint = last_report;
 
   if (state_.step == 0) {
-    energy_.record(state_, 0.0);
-    if (sink && s_every) sink->snapshot(state_, 0.0);
+    energy_.record(state(), 0.0);
+    if (sink && s_every) sink->snapshot(state(), 0.0);
   }
   end_ = RunEnd::running;
+  // The next step at which something is due: a jump of the clock stops there.
+  const auto next_multiple = [](std::int64_t s, std::int64_t every) {
+    return every > 0 ? (s / every + 1) * every : std::numeric_limits<std::int64_t>::max();
+  };
   while (state_.step < total) {
-    step();
+    const std::int64_t before = state_.step;
+    const std::int64_t limit =
+        std::min({total, next_multiple(before, e_every), next_multiple(before, s_every), next_multiple(before, c_every)});
+    step(limit);
     const std::int64_t s = state_.step;
-    if (s % kHealthEvery == 0 || s == total) check_health();
+    if (s / kHealthEvery != before / kHealthEvery || s == total) check_health();
     if (s % e_every == 0 || s == total) {
-      energy_.record(state_, time());
+      energy_.record(state(), time());
       const double E = energy_.mean_E.back();
       if (scene_.stop_mean_E_above > 0.0 && E > scene_.stop_mean_E_above) end_ = RunEnd::stopped_above;
       if (scene_.stop_mean_E_below > 0.0 && s >= below_from && E < scene_.stop_mean_E_below) end_ = RunEnd::stopped_below;
     }
-    if (sink && s_every && s % s_every == 0) sink->snapshot(state_, time());
+    if (sink && s_every && s % s_every == 0) sink->snapshot(state(), time());
     if (end_ != RunEnd::running) break;
     bool checkpoint_now = sink && c_every && s % c_every == 0;
-    if ((s & 4095) == 0) {  // the clock is read every 4096 steps only
+    if ((s >> 12) != (before >> 12)) {  // the clock is read every 4096 steps only
       const auto now = std::chrono::steady_clock::now();
       if (progress && now - last_report > std::chrono::milliseconds(500)) {
         progress(static_cast<double>(s) / static_cast<double>(total));
@@ -205,14 +286,13 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   }
   check_health();
   if (end_ == RunEnd::running) end_ = RunEnd::completed;
-  if (energy_.step.empty() || energy_.step.back() != state_.step) energy_.record(state_, time());
+  if (energy_.step.empty() || energy_.step.back() != state_.step) energy_.record(state(), time());
   if (progress) progress(1.0);
   return end_;
 }
 
 std::string Run::description() const {
   std::string d = "integrator=" + std::string(composition_.integrator->name()) + "; law " + composition_.law_name + "; terms:";
-  d += scene_.effects.gravity ? " gravity" : "";
   for (const auto& t : composition_.terms) d += " " + t->name();
   return d;
 }

@@ -1,6 +1,9 @@
 #pragma once
 // A run: the scene composed into force terms and an integrator, the state, and
 // the observers. One step is predict -> forces -> correct -> wrap -> observe.
+// With numerics.free_flight = jump, only the active disks take these steps; the
+// others fly on parabolas (run/free_flight.hpp) and the clock jumps to the next
+// event when no disk is active.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -10,6 +13,7 @@
 #include "libsim/observe/crossings.hpp"
 #include "libsim/observe/energy.hpp"
 #include "libsim/run/compose.hpp"
+#include "libsim/run/free_flight.hpp"
 #include "libsim/scene/scene.hpp"
 #include "libsim/state/named_array.hpp"
 #include "libsim/state/state.hpp"
@@ -38,7 +42,10 @@ class Run {
   RunEnd run(RunSink* sink = nullptr, const std::function<void(double)>& progress = {});
   // Exactly k steps with no observers but the crossings (benchmarks, tests).
   void advance(std::int64_t k);
-  void step();
+  // One step; with free-flight jumps, possibly several when no disk is active,
+  // but never past step `limit`.
+  void step(std::int64_t limit);
+  void step() { step(state_.step + 1); }
   // Continue from another run's configuration (positions, velocities, and spins
   // where both simulate spin) at its step: contact histories start afresh and
   // the integrator restarts from the forces there. For benchmarks that time
@@ -46,8 +53,12 @@ class Run {
   void adopt(const State& other);
 
   const Scene& scene() const { return scene_; }
-  const State& state() const { return state_; }
-  State& state() { return state_; }
+  // Every disk at the current step (disks in free flight carried along their parabolas).
+  const State& state() const;
+  // The arrays as stored: a disk in free flight holds its state at the step it
+  // was freed. For checkpoint restores and adopt-like surgery only.
+  State& raw_state() { return state_; }
+  const FreeFlight* free_flight() const { return jump_ ? &flight_ : nullptr; }
   double time() const { return static_cast<double>(state_.step) * scene_.dt; }
   const EnergySeries& energy() const { return energy_; }
   const CrossingLog& crossings() const { return crossings_; }
@@ -70,6 +81,8 @@ class Run {
 
  private:
   void compute_forces(std::int64_t step_index);
+  void step_all();
+  void step_active(std::int64_t limit);
   void start_integrator();
   std::vector<Channel> channels();
   void check_health();
@@ -81,7 +94,10 @@ class Run {
   EnergySeries energy_;
   CrossingLog crossings_;
   std::vector<double> x_prev_;
-  double g_x_ = 0.0, g_y_ = 0.0;
+  bool jump_ = false;
+  FreeFlight flight_;
+  mutable State view_;
+  mutable std::int64_t view_step_ = -1;
   RunEnd end_ = RunEnd::running;
   std::string failure_;
 };

@@ -237,6 +237,16 @@ const Keyword kKeywords[] = {
     {"stop", "mean_E_below", "0", "stop the run when mean E falls below this (0: never)", GF_REAL(stop_mean_E_below)},
     {"stop", "below_after", "10", "the mean_E_below test applies from this time on", GF_REAL(stop_below_after)},
     {"numerics", "skin", "0.3", "Verlet-list skin: pairs closer than d + skin are listed", GF_REAL(skin)},
+    {"numerics", "free_flight", "step",
+     "jump (a disk that touches nothing is carried along its parabola in one jump, docs/performance.md) | step "
+     "(every disk stepped every step)",
+     [](Scene& s, std::string_view v, const std::string& w) {
+       const auto t = trim(v);
+       if (t == "jump") s.free_flight = FreeFlightMode::jump;
+       else if (t == "step") s.free_flight = FreeFlightMode::step;
+       else bad(w, v, "must be jump or step");
+     },
+     [](const Scene& s) { return std::string(to_string(s.free_flight)); }},
 };
 
 #undef GF_REAL
@@ -259,6 +269,7 @@ const Keyword* find_keyword(std::string_view fk) {
   return nullptr;
 }
 
+std::string_view to_string(FreeFlightMode m) { return m == FreeFlightMode::jump ? "jump" : "step"; }
 std::string_view to_string(NormalModel m) { return m == NormalModel::paper ? "paper" : "repulsive"; }
 std::string_view to_string(TangentialModel m) { return m == TangentialModel::paper ? "paper" : "capped"; }
 

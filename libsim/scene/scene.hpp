@@ -1,7 +1,7 @@
 #pragma once
 // A scene is data: plain, validated values with the paper's defaults. One
 // keyword table (keywords()) gives parsing, defaults, `--help` and the error
-// messages; build() in run/ is the one place that turns its choices into types.
+// messages; compose() in run/compose.cpp is the one place that turns its choices into types.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -17,6 +17,7 @@ namespace granflow::sim {
 enum class NormalModel { paper, repulsive };
 enum class TangentialModel { paper, capped };
 enum class Layout { paper, list };
+enum class FreeFlightMode { step, jump };
 
 struct Effects {
   bool gravity = true;
@@ -63,6 +64,7 @@ struct Scene {
   double stop_below_after = 10.0;  // the "below" test starts here (every run starts at rest)
   // [numerics]
   double skin = 0.3;
+  FreeFlightMode free_flight = FreeFlightMode::step;
 
   // Derived.
   std::int64_t n = 20;  // resolved by validate()
@@ -99,6 +101,7 @@ std::string scene_text(const Scene& s);
 std::string keywords_help();
 
 std::string_view to_string(NormalModel m);
+std::string_view to_string(FreeFlightMode m);
 std::string_view to_string(TangentialModel m);
 
 }  // namespace granflow::sim

@@ -38,7 +38,9 @@ TEST(Effects, PairsOffAndBaseOffAreAbsent) {
   EXPECT_EQ(a.composition().pairs, nullptr);
   sim::Run b(test::scene({"effects.base=off"}));
   EXPECT_EQ(b.composition().base, nullptr);
-  EXPECT_EQ(b.composition().terms.size(), 1u);
+  ASSERT_EQ(b.composition().terms.size(), 2u);  // gravity and the pairs
+  EXPECT_EQ(b.composition().terms[0]->name(), "gravity");
+  EXPECT_EQ(b.composition().terms[0].get(), b.composition().gravity);
 }
 
 TEST(Effects, GravityOffMeansNoAcceleration) {

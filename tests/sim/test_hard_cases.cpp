@@ -588,7 +588,7 @@ TEST(HardCases, ANonFiniteSpinIsCaughtByTheHealthCheck) {
   for (const char* field : {"omega", "phi"}) {
     sim::Run run(test::scene({"scene.n=1", "initial.layout=list", "initial.x=5", "initial.y=5", "scene.t_end=0.2"}));
     ASSERT_TRUE(run.state().has_spin());
-    (std::string(field) == "omega" ? run.state().omega : run.state().phi)[0] = NAN;
+    (std::string(field) == "omega" ? run.raw_state().omega : run.raw_state().phi)[0] = NAN;
     try {
       run.run(nullptr, {});
       FAIL() << field << ": the run completed";

@@ -1,0 +1,359 @@
+#include "libsim/run/free_flight.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "libsim/base/rough_base.hpp"
+#include "libsim/core/errors.hpp"
+#include "libsim/core/units.hpp"
+
+#include <string>
+
+namespace granflow::sim {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The first t > 0 at which c + b t + a t^2 reaches zero, given c > 0 (the
+// quantity is still positive now); infinity if it never does. The two roots
+// from the form that does not cancel (q = -(b + sign(b) sqrt(disc)) / 2).
+double first_root(double a, double b, double c) {
+  if (!(c > 0.0)) return 0.0;
+  if (a == 0.0) return b < 0.0 ? -c / b : kInf;
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return kInf;  // a > 0 here: a minimum above zero
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  double t = kInf;
+  const double r1 = q / a;
+  if (r1 > 0.0) t = std::min(t, r1);
+  if (q != 0.0) {
+    const double r2 = c / q;
+    if (r2 > 0.0) t = std::min(t, r2);
+  }
+  return t;
+}
+
+double wrap_dx(double dx, double L) {
+  dx = dx > 0.5 * L ? dx - L : dx;
+  return dx < -0.5 * L ? dx + L : dx;
+}
+
+}  // namespace
+
+void FreeFlight::bind(const Setup& setup, State* state, const Accel* accel, Integrator* integrator, PairList* list) {
+  setup_ = setup;
+  state_ = state;
+  accel_ = accel;
+  integrator_ = integrator;
+  list_ = list;
+  reset();
+}
+
+void FreeFlight::reset() {
+  const std::size_t n = state_->size();
+  free_.assign(n, 0);
+  since_.assign(n, 0);
+  wake_.assign(n, kNever);
+  is_active_.assign(n, 1);
+  touched_.assign(n, 0);
+  n_free_ = 0;
+  queue_ = {};
+  rebuild_active();
+  if (list_) {
+    list_->build(*state_);
+    rebuild_adjacency();
+  }
+}
+
+void FreeFlight::restore() {
+  const std::size_t n = state_->size();
+  const std::int64_t now = state_->step;
+  for (std::size_t i = 0; i < n; ++i) {  // a damaged checkpoint must not send a disk back in time
+    if (free_[i] != 0 && free_[i] != 1)
+      throw InputError("flight/free[" + std::to_string(i) + "] = " + std::to_string(free_[i]) + " is not 0 or 1 (damaged checkpoint)");
+    if (free_[i] && (since_[i] < 0 || since_[i] > now || wake_[i] < now))
+      throw InputError("flight/since or flight/wake of disk " + std::to_string(i + 1) +
+                       " lies outside the run's present (damaged checkpoint)");
+  }
+  is_active_.assign(n, 1);
+  touched_.assign(n, 0);
+  n_free_ = 0;
+  queue_ = {};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!free_[i]) continue;
+    is_active_[i] = 0;
+    ++n_free_;
+    queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
+  }
+  rebuild_active();
+  if (list_) rebuild_adjacency();
+}
+
+void FreeFlight::collect_arrays(std::vector<NamedArray>& out) {
+  out.push_back({"flight/free", &free_});
+  out.push_back({"flight/since", &since_});
+  out.push_back({"flight/wake", &wake_});
+}
+
+void FreeFlight::rebuild_active() {
+  active_.clear();
+  for (std::size_t i = 0; i < free_.size(); ++i)
+    if (!free_[i]) active_.push_back(static_cast<std::uint32_t>(i));
+  active_dirty_ = false;
+}
+
+void FreeFlight::rebuild_adjacency() {
+  // The list holds each pair once, under the smaller index; the schedule needs
+  // every disk's neighbours on both sides.
+  const std::size_t n = state_->size();
+  const auto& row = list_->row_start();
+  const auto& nbr = list_->neighbour();
+  adj_start_.assign(n + 1, 0);
+  if (row.size() != n + 1) return;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
+      ++adj_start_[i + 1];
+      ++adj_start_[nbr[e] + 1];
+    }
+  for (std::size_t i = 0; i < n; ++i) adj_start_[i + 1] += adj_start_[i];
+  adj_.resize(adj_start_[n]);
+  scratch_.assign(adj_start_.begin(), adj_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
+      adj_[scratch_[i]++] = nbr[e];
+      adj_[scratch_[nbr[e]]++] = static_cast<std::uint32_t>(i);
+    }
+  list_builds_seen_ = list_->builds();
+}
+
+void FreeFlight::kinematics(std::size_t i, std::int64_t s, double& x, double& y, double& vx, double& vy) const {
+  x = state_->x[i];
+  y = state_->y[i];
+  vx = state_->vx[i];
+  vy = state_->vy[i];
+  if (!free_[i]) return;
+  const double tau = static_cast<double>(s - since_[i]) * setup_.dt;
+  parabola(x, vx, setup_.g[0], tau);  // the same expression as the wake's jump
+  parabola(y, vy, setup_.g[1], tau);
+}
+
+void FreeFlight::fill_view(State& view, std::int64_t s) const {
+  view = *state_;
+  view.step = s;
+  if (n_free_ == 0) return;
+  const bool spin = view.has_spin();
+  for (std::size_t i = 0; i < free_.size(); ++i) {
+    if (!free_[i]) continue;
+    kinematics(i, s, view.x[i], view.y[i], view.vx[i], view.vy[i]);
+    if (spin) {
+      const double tau = static_cast<double>(s - since_[i]) * setup_.dt;
+      double omega = view.omega[i];
+      parabola(view.phi[i], omega, 0.0, tau);
+    }
+  }
+}
+
+double FreeFlight::list_reach(double speed) const {
+  // Displacement from the build positions up to which the list stays valid for
+  // the step after this one: skin/2 less a few steps' motion.
+  return 0.5 * setup_.skin - 4.0 * speed * setup_.dt - 1e-3 * kDiameter;
+}
+
+bool FreeFlight::list_due(std::int64_t) const {
+  if (!list_) return false;
+  if (list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return true;
+  const auto& xr = list_->x_ref();
+  const auto& yr = list_->y_ref();
+  const double L = setup_.L;
+  for (std::uint32_t i : active_) {
+    const double dx = wrap_dx(state_->x[i] - xr[i], L), dy = state_->y[i] - yr[i];
+    const double speed = std::hypot(state_->vx[i], state_->vy[i]);
+    const double reach = list_reach(speed);
+    if (!(dx * dx + dy * dy < reach * reach) || reach <= 0.0) return true;  // NaN too
+  }
+  return false;
+}
+
+void FreeFlight::rebuild_list(std::int64_t s) {
+  State view;
+  fill_view(view, s);
+  list_->build(view);
+  rebuild_adjacency();
+  // New neighbours: every free disk's wake is computed afresh.
+  for (std::size_t i = 0; i < free_.size(); ++i)
+    if (free_[i]) wake_[i] = kNever;
+  std::vector<std::uint32_t> to_wake;
+  for (std::size_t i = 0; i < free_.size(); ++i) {
+    if (!free_[i]) continue;
+    bool blocked = false;
+    const std::int64_t w = horizon(i, s, blocked);
+    if (blocked || w <= s) {
+      to_wake.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    set_wake(i, w);
+    for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) set_wake(scratch_[k], s + scratch_[k + 1]);
+  }
+  for (std::uint32_t i : to_wake)
+    if (free_[i]) wake(i, s);
+  for (std::size_t i = 0; i < free_.size(); ++i)
+    if (free_[i] && wake_[i] <= s) wake(i, s);
+}
+
+double FreeFlight::margin(std::size_t a, double speed_free) const {
+  // How near an active disk may come to a free one before the free one is
+  // stepped: four steps of their closing speed and of the active disk's
+  // acceleration, and at least 1e-4 d.
+  const double dt = setup_.dt;
+  const double va = std::hypot(state_->vx[a], state_->vy[a]);
+  const double aa = std::hypot(accel_->ax[a], accel_->ay[a]);
+  return 1e-4 * kDiameter + 4.0 * dt * (va + speed_free) + 4.0 * dt * dt * aa;
+}
+
+std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
+  // The last step up to which disk i, flying freely from step s, touches
+  // nothing and needs nothing; pair limits with free neighbours go to scratch_
+  // as (j, steps) for the caller to apply to j as well.
+  scratch_.clear();
+  blocked = false;
+  const double dt = setup_.dt, g_x = setup_.g[0], g_y = setup_.g[1];
+  double x, y, vx, vy;
+  kinematics(i, s, x, y, vx, vy);
+  double t = kInf;
+  // Its half of the box: crossings and wraps are found by stepping.
+  const double x_f = setup_.x_f;
+  const double lo = x < x_f ? 0.0 : x_f, hi = x < x_f ? x_f : setup_.L;
+  t = std::min(t, first_root(0.5 * g_x, vx, x - lo));
+  t = std::min(t, first_root(-0.5 * g_x, -vx, hi - x));
+  // The bumps' envelope: no glued disk reaches above y = d.
+  if (setup_.base) t = std::min(t, first_root(0.5 * g_y, vy, y - RoughBase::reach() - 1e-9));
+  const auto to_steps = [dt](double time) -> std::int64_t {
+    const double k = std::floor(time / dt) - 1.0;  // one step short: round-off at the limit
+    return k > 1e15 ? kNever : static_cast<std::int64_t>(k);
+  };
+  std::int64_t k = to_steps(t);
+  if (list_ && !adj_start_.empty()) {
+    // The pair list's validity: a bound on the distance from the build position.
+    const double L = setup_.L;
+    const double speed = std::hypot(vx, vy), g = std::hypot(g_x, g_y);
+    const double d0 = std::hypot(wrap_dx(x - list_->x_ref()[i], L), y - list_->y_ref()[i]);
+    k = std::min(k, to_steps(first_root(-0.5 * g, -speed, list_reach(speed) - d0)));
+    // Neighbours.
+    const double reach2 = (kDiameter + 1e-6) * (kDiameter + 1e-6);
+    for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) {
+      const std::uint32_t j = adj_[e];
+      double xj, yj, vxj, vyj;
+      kinematics(j, s, xj, yj, vxj, vyj);
+      const double rx = wrap_dx(xj - x, L), ry = yj - y;
+      if (!free_[j]) {
+        const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
+        if (gap < 2.0 * margin(j, speed)) {  // twice the waking margin: no flapping
+          blocked = true;
+          return s;
+        }
+        continue;
+      }
+      const double wx = vxj - vx, wy = vyj - vy;  // straight lines relative to each other
+      const double tij = first_root(wx * wx + wy * wy, 2.0 * (rx * wx + ry * wy), rx * rx + ry * ry - reach2);
+      const std::int64_t kij = to_steps(tij);
+      if (kij < k) k = kij;
+      scratch_.push_back(j);
+      scratch_.push_back(static_cast<std::uint32_t>(std::min<std::int64_t>(kij, 0xffffffffLL)));
+    }
+  }
+  if (k < 0) {
+    blocked = true;
+    return s;
+  }
+  return k >= kNever ? kNever : s + k;
+}
+
+void FreeFlight::set_wake(std::size_t i, std::int64_t w) {
+  if (w >= wake_[i]) return;
+  wake_[i] = w;
+  queue_.push({w, static_cast<std::uint32_t>(i)});
+}
+
+void FreeFlight::try_free(std::size_t i, std::int64_t s) {
+  bool blocked = false;
+  const std::int64_t w = horizon(i, s, blocked);
+  if (blocked || w - s < kMinHorizon) return;
+  free_[i] = 1;
+  since_[i] = s;
+  wake_[i] = kNever;
+  set_wake(i, w);
+  is_active_[i] = 0;
+  ++n_free_;
+  active_dirty_ = true;
+  ++counters_.frees;
+  for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) {
+    const std::uint32_t j = scratch_[k];
+    if (free_[j]) set_wake(j, s + scratch_[k + 1]);
+  }
+}
+
+void FreeFlight::wake(std::size_t i, std::int64_t s) {
+  integrator_->advance_free(i, s - since_[i], setup_.dt, setup_.g);
+  free_[i] = 0;
+  wake_[i] = kNever;
+  is_active_[i] = 1;
+  --n_free_;
+  active_dirty_ = true;
+  ++counters_.wakes;
+}
+
+std::int64_t FreeFlight::next_wake() {
+  while (!queue_.empty()) {
+    const Event e = queue_.top();
+    if (free_[e.disk] && wake_[e.disk] == e.step) return e.step;
+    queue_.pop();
+  }
+  return kNever;
+}
+
+void FreeFlight::wake_due(std::int64_t s) {
+  while (!queue_.empty()) {
+    const Event e = queue_.top();
+    if (!(free_[e.disk] && wake_[e.disk] == e.step)) {
+      queue_.pop();
+      continue;
+    }
+    if (e.step > s) break;
+    queue_.pop();
+    wake(e.disk, s);
+  }
+}
+
+void FreeFlight::after_step(std::int64_t s) {
+  // 1. The pair list, with every disk where it is now.
+  if (list_due(s)) rebuild_list(s);
+  // 2. Free disks an active one comes near.
+  if (n_free_ > 0 && list_ && !adj_start_.empty()) {
+    const double L = setup_.L;
+    for (std::uint32_t a : active_) {
+      if (!is_active_[a]) continue;
+      const double xa = state_->x[a], ya = state_->y[a];
+      for (std::uint32_t e = adj_start_[a]; e < adj_start_[a + 1]; ++e) {
+        const std::uint32_t j = adj_[e];
+        if (!free_[j]) continue;
+        double xj, yj, vxj, vyj;
+        kinematics(j, s, xj, yj, vxj, vyj);
+        const double rx = wrap_dx(xj - xa, L), ry = yj - ya;
+        const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
+        if (gap < margin(a, std::hypot(vxj, vyj))) wake(j, s);
+      }
+    }
+  }
+  // 3. Wakes that are due.
+  wake_due(s);
+  // 4. Active disks that can fly.
+  for (std::uint32_t i : active_) {
+    if (touched_[i] || free_[i] || !is_active_[i]) continue;
+    if (!integrator_->in_free_flight(i, setup_.g)) continue;
+    try_free(i, s);
+  }
+  if (active_dirty_) rebuild_active();
+}
+
+}  // namespace granflow::sim

@@ -1,0 +1,126 @@
+#pragma once
+// Free flight in one jump. In dilute flow almost every disk touches nothing
+// almost all the time, and a disk that touches nothing moves on a parabola
+// under gravity: stepping it is wasted work. The schedule keeps each disk
+// either active (stepped by the integrator as always) or free: its state
+// arrays then hold its position and velocity at the step it was freed
+// (`since`), and it is carried along the parabola only when something needs it.
+//
+// A disk is freed when it touched nothing this step, its integrator state is
+// that of free flight (Integrator::in_free_flight) and nothing can touch it for
+// at least kMinHorizon steps. Its wake step is the first of:
+//   - it would leave its half of the box ([0, x_f) or [x_f, L)): crossings of
+//     x_f and wraps at 0 / L are then detected by stepping, as always;
+//   - it would come below the bumps' envelope y = d (no glued disk reaches higher);
+//   - it could have moved skin/2 from where the pair list was built;
+//   - it would come within d of another free disk: two free disks under the
+//     same gravity move in a straight line relative to each other, so that time
+//     is the root of a quadratic.
+// Every step, each active disk checks its listed neighbours that are free and
+// wakes any that is within a margin of it (a few steps of their closing speed).
+// A woken disk is stepped from then on, so every contact is integrated exactly
+// as without the schedule; what differs is round-off on the parabolas.
+//
+// Same scene and seed give the same bits: every decision depends on the state
+// and the step only (never on the wall clock), disks are visited in index
+// order, and the schedule's arrays go into checkpoints.
+#include <cstdint>
+#include <limits>
+#include <queue>
+#include <span>
+#include <vector>
+
+#include "libsim/forces/force_term.hpp"
+#include "libsim/integrate/integrator.hpp"
+#include "libsim/neighbor/pair_list.hpp"
+#include "libsim/state/named_array.hpp"
+#include "libsim/state/state.hpp"
+
+namespace granflow::sim {
+
+struct FlightCounters {
+  std::int64_t active_disk_steps = 0;   // disk-steps integrated by stepping
+  std::int64_t contact_disk_steps = 0;  // of those, disk-steps in contact
+  std::int64_t frees = 0, wakes = 0;    // transitions
+  std::int64_t clock_jumps = 0;         // jumps of the clock with no disk active
+};
+
+class FreeFlight {
+ public:
+  static constexpr std::int64_t kMinHorizon = 16;  // freeing costs about as much as this many steps
+  static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max() / 4;
+
+  struct Setup {
+    double dt = 1e-4, L = 1.0, x_f = 0.5, skin = 0.3;
+    bool base = true;                  // is there a base to come down on
+    std::vector<double> g;             // free acceleration per integrator channel (x, y, phi)
+  };
+
+  void bind(const Setup& setup, State* state, const Accel* accel, Integrator* integrator, PairList* list);
+  // Everything active (start of a run, adopt()).
+  void reset();
+
+  std::span<const std::uint32_t> active() const { return active_; }
+  std::size_t free_count() const { return n_free_; }
+  const std::uint8_t* is_active() const { return is_active_.data(); }
+  std::uint8_t* touched() { return touched_.data(); }
+  bool is_free(std::size_t i) const { return free_[i] != 0; }
+  // The earliest wake step among free disks (kNever if none).
+  std::int64_t next_wake();
+
+  // Disk i's position and velocity at step s (free: on its parabola; active: its arrays).
+  void kinematics(std::size_t i, std::int64_t s, double& x, double& y, double& vx, double& vy) const;
+  // Every disk at step s, written into `view` (a copy of the state).
+  void fill_view(State& view, std::int64_t s) const;
+
+  // Rebuilds the pair list with every disk at step s, then every free disk's wake.
+  void rebuild_list(std::int64_t s);
+
+  // After the step to s: wake free disks that an active one approaches, then
+  // those whose wake step has come, then free the active disks that can fly.
+  void after_step(std::int64_t s);
+  // All free disks (wakes with no active disk), up to step s.
+  void wake_due(std::int64_t s);
+  void wake(std::size_t i, std::int64_t s);
+
+  const FlightCounters& counters() const { return counters_; }
+  FlightCounters& counters() { return counters_; }
+  void collect_arrays(std::vector<NamedArray>& out);
+  // After collect_arrays' vectors were filled from a checkpoint.
+  void restore();
+
+ private:
+  struct Event {
+    std::int64_t step;
+    std::uint32_t disk;
+    bool operator>(const Event& o) const { return step != o.step ? step > o.step : disk > o.disk; }
+  };
+  std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked);
+  void try_free(std::size_t i, std::int64_t s);
+  void set_wake(std::size_t i, std::int64_t w);
+  bool list_due(std::int64_t s) const;
+  double list_reach(double speed) const;
+  void rebuild_adjacency();
+  void rebuild_active();
+  double margin(std::size_t active_disk, double speed_free) const;
+
+  Setup setup_;
+  State* state_ = nullptr;
+  const Accel* accel_ = nullptr;
+  Integrator* integrator_ = nullptr;
+  PairList* list_ = nullptr;
+  std::int64_t list_builds_seen_ = -1;
+  std::vector<std::int8_t> free_;     // 1: in free flight (checkpointed)
+  std::vector<std::int64_t> since_;   // step of the free disk's stored state (checkpointed)
+  std::vector<std::int64_t> wake_;    // step after which it must be stepped (checkpointed)
+  std::vector<std::uint8_t> is_active_, touched_;
+  std::vector<std::uint32_t> active_;
+  std::size_t n_free_ = 0;
+  bool active_dirty_ = false;
+  std::vector<std::uint32_t> adj_start_, adj_;  // both directions of the pair list
+  std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
+  std::vector<std::uint32_t> scratch_;
+  FlightCounters counters_;
+};
+
+}  // namespace granflow::sim

@@ -1,0 +1,30 @@
+#pragma once
+// The disks a pipeline stage acts on: all of them (0 .. count-1, the plain loop
+// that vectorises), or an ordered list of indices (the disks that are stepped
+// while the others are in free flight). The branch between the two is taken
+// once per call, outside the loop.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace granflow::sim {
+
+struct DiskRange {
+  const std::uint32_t* index = nullptr;  // null: every disk 0 .. count-1
+  std::size_t count = 0;
+
+  static DiskRange all(std::size_t n) { return {nullptr, n}; }
+  static DiskRange of(std::span<const std::uint32_t> list) { return {list.data(), list.size()}; }
+  bool is_all() const { return index == nullptr; }
+
+  template <class F>
+  void for_each(F&& f) const {
+    if (index == nullptr) {
+      for (std::size_t i = 0; i < count; ++i) f(i);
+    } else {
+      for (std::size_t k = 0; k < count; ++k) f(static_cast<std::size_t>(index[k]));
+    }
+  }
+};
+
+}  // namespace granflow::sim
