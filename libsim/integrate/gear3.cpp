@@ -8,6 +8,7 @@
 // Stored unscaled (q, v, a, j = da/dt) so that a disk in free flight can later
 // be advanced in one jump. In scaled form, with delta = (dt^2/2)(a_new - a_p):
 //   q += c0 delta, dt v += c1 delta, (dt^2/2) a += c2 delta, (dt^3/6) j += c3 delta.
+#include <cmath>
 #include <vector>
 
 #include "libsim/integrate/gear3.hpp"
@@ -72,10 +73,14 @@ void Gear3::correct(double dt, const DiskRange& disks) {
   }
 }
 
-bool Gear3::in_free_flight(std::size_t i, std::span<const double> g) const {
+bool Gear3::in_free_flight(std::size_t i, std::span<const double> g, double dt) const {
   for (std::size_t c = 0; c < channels_.size(); ++c)
-    if (a_[c][i] != g[c] || j_[c][i] != 0.0) return false;
+    if (a_[c][i] != g[c] || !(std::abs(j_[c][i] * dt) <= 1e-15)) return false;
   return true;
+}
+
+void Gear3::enter_free_flight(std::size_t i) {
+  for (auto& j : j_) j[i] = 0.0;
 }
 
 std::vector<std::pair<std::string, std::vector<double>*>> Gear3::own_arrays() {

@@ -18,6 +18,7 @@
 // e = d3a/dt3). With delta = (dt^2/2)(a_new - a_p) the scaled corrector is
 // r_k += c_k delta, that is:
 //   q += c0 delta, v += c1 delta / dt, a = a_new, b += c3 delta 3!/dt^3 ... (below).
+#include <cmath>
 #include <vector>
 
 #include "libsim/integrate/gear6.hpp"
@@ -91,10 +92,17 @@ void Gear6::correct(double dt, const DiskRange& disks) {
   }
 }
 
-bool Gear6::in_free_flight(std::size_t i, std::span<const double> g) const {
-  for (std::size_t ch = 0; ch < channels_.size(); ++ch)
-    if (a_[ch][i] != g[ch] || b_[ch][i] != 0.0 || c_[ch][i] != 0.0 || e_[ch][i] != 0.0) return false;
+bool Gear6::in_free_flight(std::size_t i, std::span<const double> g, double dt) const {
+  for (std::size_t ch = 0; ch < channels_.size(); ++ch) {
+    const double change = std::abs(b_[ch][i] * dt) + std::abs(c_[ch][i] * dt * dt) + std::abs(e_[ch][i] * dt * dt * dt);
+    if (a_[ch][i] != g[ch] || !(change <= 1e-15)) return false;
+  }
   return true;
+}
+
+void Gear6::enter_free_flight(std::size_t i) {
+  for (auto* arr : {&b_, &c_, &e_})
+    for (auto& d : *arr) d[i] = 0.0;
 }
 
 std::vector<std::pair<std::string, std::vector<double>*>> Gear6::own_arrays() {

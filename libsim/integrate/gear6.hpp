@@ -19,7 +19,8 @@ class Gear6 final : public Integrator {
   void correct(double dt) override;
   void predict(double dt, const DiskRange& disks) override;
   void correct(double dt, const DiskRange& disks) override;
-  bool in_free_flight(std::size_t i, std::span<const double> g) const override;
+  bool in_free_flight(std::size_t i, std::span<const double> g, double dt) const override;
+  void enter_free_flight(std::size_t i) override;
   std::vector<std::pair<std::string, std::vector<double>*>> own_arrays() override;
 
  private:

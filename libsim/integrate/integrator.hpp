@@ -44,11 +44,16 @@ class Integrator {
   virtual void predict(double dt, const DiskRange& disks) = 0;
   virtual void correct(double dt, const DiskRange& disks) = 0;
   // True when disk i's own integrator state is that of free flight under the
-  // constant accelerations g (one per channel): a step then moves it on the
-  // parabola q + dt v + dt^2 g / 2 and nothing else changes. gear3 reaches it
-  // two steps after a contact ends (its da/dt is then exactly zero), Verlet one
-  // step after; gear6 only when its higher derivatives have decayed to zero.
-  virtual bool in_free_flight(std::size_t i, std::span<const double> g) const = 0;
+  // constant accelerations g (one per channel), up to round-off: its
+  // acceleration is g and what its higher derivatives would add to it over a
+  // step is below 1e-15 (a few units in the last place of g). A step then moves
+  // it on the parabola q + dt v + dt^2 g / 2. gear3 gets there two steps after
+  // a contact ends (its da/dt is zero but for round-off), Verlet one step
+  // after, gear6 once its higher derivatives have decayed.
+  virtual bool in_free_flight(std::size_t i, std::span<const double> g, double dt) const = 0;
+  // Sets the higher derivatives of disk i to their free-flight values (zero):
+  // the round-off left in them would move q by less than 1e-25 per step.
+  virtual void enter_free_flight(std::size_t i) = 0;
   // Disk i advanced k free-flight steps in one jump: the exact parabola (equal
   // to k steps up to round-off), on q and v of every channel.
   void advance_free(std::size_t i, std::int64_t k, double dt, std::span<const double> g);

@@ -41,7 +41,9 @@ void VelocityVerlet::correct(double dt, const DiskRange& disks) {
   }
 }
 
-bool VelocityVerlet::in_free_flight(std::size_t i, std::span<const double> g) const {
+void VelocityVerlet::enter_free_flight(std::size_t) {}  // no higher derivatives
+
+bool VelocityVerlet::in_free_flight(std::size_t i, std::span<const double> g, double) const {
   for (std::size_t c = 0; c < channels_.size(); ++c)
     if (a_[c][i] != g[c]) return false;
   return true;

@@ -57,8 +57,10 @@ void FreeFlight::reset() {
   wake_.assign(n, kNever);
   is_active_.assign(n, 1);
   touched_.assign(n, 0);
+  retry_.assign(n, 0);
   n_free_ = 0;
   queue_ = {};
+  full_rebuild_ = true;
   rebuild_active();
   if (list_) {
     list_->build(*state_);
@@ -68,6 +70,7 @@ void FreeFlight::reset() {
 
 void FreeFlight::restore() {
   const std::size_t n = state_->size();
+  if (retry_.size() != n) retry_.assign(n, 0);
   const std::int64_t now = state_->step;
   for (std::size_t i = 0; i < n; ++i) {  // a damaged checkpoint must not send a disk back in time
     if (free_[i] != 0 && free_[i] != 1)
@@ -86,6 +89,7 @@ void FreeFlight::restore() {
     ++n_free_;
     queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
   }
+  full_rebuild_ = true;
   rebuild_active();
   if (list_) rebuild_adjacency();
 }
@@ -94,12 +98,28 @@ void FreeFlight::collect_arrays(std::vector<NamedArray>& out) {
   out.push_back({"flight/free", &free_});
   out.push_back({"flight/since", &since_});
   out.push_back({"flight/wake", &wake_});
+  out.push_back({"flight/retry", &retry_});
 }
 
 void FreeFlight::rebuild_active() {
-  active_.clear();
-  for (std::size_t i = 0; i < free_.size(); ++i)
-    if (!free_[i]) active_.push_back(static_cast<std::uint32_t>(i));
+  // The list stays in index order (the order forces are summed in). After a
+  // step only a few disks changed: drop the freed ones, merge the woken ones.
+  if (!active_dirty_ && !woken_.empty()) active_dirty_ = true;
+  if (full_rebuild_) {
+    active_.clear();
+    for (std::size_t i = 0; i < free_.size(); ++i)
+      if (!free_[i]) active_.push_back(static_cast<std::uint32_t>(i));
+  } else {
+    std::erase_if(active_, [&](std::uint32_t i) { return free_[i] != 0; });
+    std::sort(woken_.begin(), woken_.end());
+    const std::size_t mid = active_.size();
+    for (std::uint32_t i : woken_)
+      if (!free_[i]) active_.push_back(i);
+    std::inplace_merge(active_.begin(), active_.begin() + static_cast<std::ptrdiff_t>(mid), active_.end());
+    active_.erase(std::unique(active_.begin(), active_.end()), active_.end());
+  }
+  woken_.clear();
+  full_rebuild_ = false;
   active_dirty_ = false;
 }
 
@@ -168,7 +188,7 @@ bool FreeFlight::list_due(std::int64_t) const {
   const double L = setup_.L;
   for (std::uint32_t i : active_) {
     const double dx = wrap_dx(state_->x[i] - xr[i], L), dy = state_->y[i] - yr[i];
-    const double speed = std::hypot(state_->vx[i], state_->vy[i]);
+    const double speed = std::sqrt(state_->vx[i] * state_->vx[i] + state_->vy[i] * state_->vy[i]);
     const double reach = list_reach(speed);
     if (!(dx * dx + dy * dy < reach * reach) || reach <= 0.0) return true;  // NaN too
   }
@@ -206,8 +226,8 @@ double FreeFlight::margin(std::size_t a, double speed_free) const {
   // stepped: four steps of their closing speed and of the active disk's
   // acceleration, and at least 1e-4 d.
   const double dt = setup_.dt;
-  const double va = std::hypot(state_->vx[a], state_->vy[a]);
-  const double aa = std::hypot(accel_->ax[a], accel_->ay[a]);
+  const double vx = state_->vx[a], vy = state_->vy[a], ax = accel_->ax[a], ay = accel_->ay[a];
+  const double va = std::sqrt(vx * vx + vy * vy), aa = std::sqrt(ax * ax + ay * ay);
   return 1e-4 * kDiameter + 4.0 * dt * (va + speed_free) + 4.0 * dt * dt * aa;
 }
 
@@ -221,13 +241,36 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   double x, y, vx, vy;
   kinematics(i, s, x, y, vx, vy);
   double t = kInf;
+  if (setup_.base) {
+    if (y > RoughBase::reach() + 1e-9) {
+      // Above the bumps' envelope y = d (no glued disk reaches higher): free
+      // until the parabola comes down to it.
+      t = first_root(0.5 * g_y, vy, y - RoughBase::reach() - 1e-9);
+    } else {
+      // Low between the bumps: free for as long as it cannot cover the gap to
+      // the nearest glued disk, at its speed growing under gravity (then the
+      // wake tests again).
+      const double spacing = setup_.base_spacing;
+      const double k0 = std::floor(x / spacing);
+      double gap2 = kInf;
+      for (int c = -1; c <= 2; ++c) {
+        const double rx = (k0 + c) * spacing - x;
+        gap2 = std::min(gap2, rx * rx + y * y);
+      }
+      const double gap = std::sqrt(gap2) - kDiameter - 1e-9;
+      const double speed = std::sqrt(vx * vx + vy * vy), g = std::sqrt(g_x * g_x + g_y * g_y);
+      if (!(gap > 0.0)) {
+        blocked = true;
+        return s;
+      }
+      t = first_root(-0.5 * g, -speed, gap);
+    }
+  }
   // Its half of the box: crossings and wraps are found by stepping.
   const double x_f = setup_.x_f;
   const double lo = x < x_f ? 0.0 : x_f, hi = x < x_f ? x_f : setup_.L;
   t = std::min(t, first_root(0.5 * g_x, vx, x - lo));
   t = std::min(t, first_root(-0.5 * g_x, -vx, hi - x));
-  // The bumps' envelope: no glued disk reaches above y = d.
-  if (setup_.base) t = std::min(t, first_root(0.5 * g_y, vy, y - RoughBase::reach() - 1e-9));
   const auto to_steps = [dt](double time) -> std::int64_t {
     const double k = std::floor(time / dt) - 1.0;  // one step short: round-off at the limit
     return k > 1e15 ? kNever : static_cast<std::int64_t>(k);
@@ -236,8 +279,9 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   if (list_ && !adj_start_.empty()) {
     // The pair list's validity: a bound on the distance from the build position.
     const double L = setup_.L;
-    const double speed = std::hypot(vx, vy), g = std::hypot(g_x, g_y);
-    const double d0 = std::hypot(wrap_dx(x - list_->x_ref()[i], L), y - list_->y_ref()[i]);
+    const double speed = std::sqrt(vx * vx + vy * vy), g = std::sqrt(g_x * g_x + g_y * g_y);
+    const double ex = wrap_dx(x - list_->x_ref()[i], L), ey = y - list_->y_ref()[i];
+    const double d0 = std::sqrt(ex * ex + ey * ey);
     k = std::min(k, to_steps(first_root(-0.5 * g, -speed, list_reach(speed) - d0)));
     // Neighbours.
     const double reach2 = (kDiameter + 1e-6) * (kDiameter + 1e-6);
@@ -249,6 +293,7 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
       if (!free_[j]) {
         const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
         if (gap < 2.0 * margin(j, speed)) {  // twice the waking margin: no flapping
+          ++dbg_[3];
           blocked = true;
           return s;
         }
@@ -276,9 +321,13 @@ void FreeFlight::set_wake(std::size_t i, std::int64_t w) {
 }
 
 void FreeFlight::try_free(std::size_t i, std::int64_t s) {
+  if (s < retry_[i]) return;
   bool blocked = false;
   const std::int64_t w = horizon(i, s, blocked);
+  if (blocked || w - s < kMinHorizon) retry_[i] = s + kRetryAfter;
+  if (blocked) ++dbg_[1]; else if (w - s < kMinHorizon) ++dbg_[2];
   if (blocked || w - s < kMinHorizon) return;
+  integrator_->enter_free_flight(i);
   free_[i] = 1;
   since_[i] = s;
   wake_[i] = kNever;
@@ -299,6 +348,7 @@ void FreeFlight::wake(std::size_t i, std::int64_t s) {
   wake_[i] = kNever;
   is_active_[i] = 1;
   --n_free_;
+  woken_.push_back(static_cast<std::uint32_t>(i));
   active_dirty_ = true;
   ++counters_.wakes;
 }
@@ -323,6 +373,7 @@ void FreeFlight::wake_due(std::int64_t s) {
     queue_.pop();
     wake(e.disk, s);
   }
+  if (active_dirty_) rebuild_active();
 }
 
 void FreeFlight::after_step(std::int64_t s) {
@@ -334,14 +385,15 @@ void FreeFlight::after_step(std::int64_t s) {
     for (std::uint32_t a : active_) {
       if (!is_active_[a]) continue;
       const double xa = state_->x[a], ya = state_->y[a];
+      const double m_a = margin(a, 0.0), per_speed = 4.0 * setup_.dt;
       for (std::uint32_t e = adj_start_[a]; e < adj_start_[a + 1]; ++e) {
         const std::uint32_t j = adj_[e];
         if (!free_[j]) continue;
         double xj, yj, vxj, vyj;
         kinematics(j, s, xj, yj, vxj, vyj);
         const double rx = wrap_dx(xj - xa, L), ry = yj - ya;
-        const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
-        if (gap < margin(a, std::hypot(vxj, vyj))) wake(j, s);
+        const double reach = kDiameter + m_a + per_speed * (std::abs(vxj) + std::abs(vyj));  // |v|_1 >= |v|
+        if (rx * rx + ry * ry < reach * reach) wake(j, s);
       }
     }
   }
@@ -350,7 +402,7 @@ void FreeFlight::after_step(std::int64_t s) {
   // 4. Active disks that can fly.
   for (std::uint32_t i : active_) {
     if (touched_[i] || free_[i] || !is_active_[i]) continue;
-    if (!integrator_->in_free_flight(i, setup_.g)) continue;
+    if (!integrator_->in_free_flight(i, setup_.g, setup_.dt)) { ++dbg_[0]; continue; }
     try_free(i, s);
   }
   if (active_dirty_) rebuild_active();

@@ -11,7 +11,9 @@
 // at least kMinHorizon steps. Its wake step is the first of:
 //   - it would leave its half of the box ([0, x_f) or [x_f, L)): crossings of
 //     x_f and wraps at 0 / L are then detected by stepping, as always;
-//   - it would come below the bumps' envelope y = d (no glued disk reaches higher);
+//   - it would come below the bumps' envelope y = d (no glued disk reaches
+//     higher), or, already below it, could have covered the gap to the nearest
+//     glued disk at its speed growing under gravity (then it is tested again);
 //   - it could have moved skin/2 from where the pair list was built;
 //   - it would come within d of another free disk: two free disks under the
 //     same gravity move in a straight line relative to each other, so that time
@@ -48,11 +50,13 @@ struct FlightCounters {
 class FreeFlight {
  public:
   static constexpr std::int64_t kMinHorizon = 16;  // freeing costs about as much as this many steps
+  static constexpr std::int64_t kRetryAfter = 8;   // a disk that could not be freed is tried again this many steps on
   static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max() / 4;
 
   struct Setup {
     double dt = 1e-4, L = 1.0, x_f = 0.5, skin = 0.3;
     bool base = true;                  // is there a base to come down on
+    double base_spacing = 1.0;         // of its glued disks (at x = k spacing, y = 0)
     std::vector<double> g;             // free acceleration per integrator channel (x, y, phi)
   };
 
@@ -113,14 +117,18 @@ class FreeFlight {
   std::vector<std::int8_t> free_;     // 1: in free flight (checkpointed)
   std::vector<std::int64_t> since_;   // step of the free disk's stored state (checkpointed)
   std::vector<std::int64_t> wake_;    // step after which it must be stepped (checkpointed)
+  std::vector<std::int64_t> retry_;   // step of the next attempt to free it (checkpointed)
   std::vector<std::uint8_t> is_active_, touched_;
   std::vector<std::uint32_t> active_;
   std::size_t n_free_ = 0;
-  bool active_dirty_ = false;
+  bool active_dirty_ = false, full_rebuild_ = true;
+  std::vector<std::uint32_t> woken_;  // since the active list was last brought up to date
   std::vector<std::uint32_t> adj_start_, adj_;  // both directions of the pair list
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
   std::vector<std::uint32_t> scratch_;
   FlightCounters counters_;
+ public:
+  mutable std::int64_t dbg_[8] = {};
 };
 
 }  // namespace granflow::sim

@@ -37,6 +37,7 @@ Run::Run(const Scene& scene) : scene_(scene) {
     f.x_f = scene_.flux_plane();
     f.skin = scene_.skin;
     f.base = composition_.base != nullptr;
+    f.base_spacing = scene_.base().spacing();
     const auto* gravity = dynamic_cast<const GravityTerm*>(composition_.gravity);
     f.g = {gravity ? gravity->g_x() : 0.0, gravity ? gravity->g_y() : 0.0};
     if (state_.has_spin()) f.g.push_back(0.0);  // nothing turns a free disk
@@ -117,7 +118,7 @@ void Run::adopt(const State& other) {
 }
 
 const State& Run::state() const {
-  if (!jump_ || flight_.free_count() == 0) return state_;
+  if (!jump_) return state_;
   if (view_step_ != state_.step) {
     flight_.fill_view(view_, state_.step);
     view_step_ = state_.step;
@@ -132,9 +133,14 @@ void Run::compute_forces(std::int64_t step_index) {
   for (auto& t : composition_.terms) t->add(state_, accel_, step_index);
 }
 
-void Run::step(std::int64_t limit) {
+void Run::step_to(std::int64_t limit) {
   if (jump_) step_active(limit);
   else step_all();
+}
+
+void Run::step() {
+  step_to(state_.step + 1);
+  if (jump_) state();  // the view a caller may hold, brought up to date
 }
 
 void Run::step_all() {
@@ -206,7 +212,8 @@ void Run::step_active(std::int64_t limit) {
 
 void Run::advance(std::int64_t k) {
   const std::int64_t end = state_.step + k;
-  while (state_.step < end) step(end);
+  while (state_.step < end) step_to(end);
+  if (jump_) state();
 }
 
 double Run::max_overlap() const {
@@ -256,9 +263,9 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   };
   while (state_.step < total) {
     const std::int64_t before = state_.step;
-    const std::int64_t limit =
-        std::min({total, next_multiple(before, e_every), next_multiple(before, s_every), next_multiple(before, c_every)});
-    step(limit);
+    const std::int64_t limit = std::min({total, next_multiple(before, e_every), next_multiple(before, s_every),
+                                         next_multiple(before, c_every), next_multiple(before, kHealthEvery)});
+    step_to(limit);
     const std::int64_t s = state_.step;
     if (s / kHealthEvery != before / kHealthEvery || s == total) check_health();
     if (s % e_every == 0 || s == total) {
@@ -288,6 +295,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   if (end_ == RunEnd::running) end_ = RunEnd::completed;
   if (energy_.step.empty() || energy_.step.back() != state_.step) energy_.record(state(), time());
   if (progress) progress(1.0);
+  if (jump_) state();
   return end_;
 }
 

@@ -42,10 +42,7 @@ class Run {
   RunEnd run(RunSink* sink = nullptr, const std::function<void(double)>& progress = {});
   // Exactly k steps with no observers but the crossings (benchmarks, tests).
   void advance(std::int64_t k);
-  // One step; with free-flight jumps, possibly several when no disk is active,
-  // but never past step `limit`.
-  void step(std::int64_t limit);
-  void step() { step(state_.step + 1); }
+  void step();
   // Continue from another run's configuration (positions, velocities, and spins
   // where both simulate spin) at its step: contact histories start afresh and
   // the integrator restarts from the forces there. For benchmarks that time
@@ -53,7 +50,10 @@ class Run {
   void adopt(const State& other);
 
   const Scene& scene() const { return scene_; }
-  // Every disk at the current step (disks in free flight carried along their parabolas).
+  // Every disk at the current step. With free-flight jumps this is a view (the
+  // disks in free flight carried along their parabolas) that step(), advance()
+  // and run() bring up to date when they return, so a reference taken once
+  // stays current.
   const State& state() const;
   // The arrays as stored: a disk in free flight holds its state at the step it
   // was freed. For checkpoint restores and adopt-like surgery only.
@@ -81,6 +81,9 @@ class Run {
 
  private:
   void compute_forces(std::int64_t step_index);
+  // One step; with free-flight jumps, possibly several when no disk is
+  // active, but never past step `limit`.
+  void step_to(std::int64_t limit);
   void step_all();
   void step_active(std::int64_t limit);
   void start_integrator();

@@ -1,5 +1,6 @@
 #pragma once
 // Scenes for tests, written as the overrides a user would pass with --set.
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -7,7 +8,11 @@
 
 namespace granflow::test {
 
+// With GRANFLOW_TEST_FREE_FLIGHT=jump (the ctest entry sim.jump.*), every
+// scene here runs with free-flight jumps: the hard cases must hold in both modes.
 inline sim::Scene scene(std::vector<std::string> sets) {
+  if (const char* mode = std::getenv("GRANFLOW_TEST_FREE_FLIGHT"); mode && *mode)
+    sets.push_back(std::string("numerics.free_flight=") + mode);
   return sim::parse_scene_text("", "test", sets);
 }
 

@@ -49,15 +49,16 @@ Comparison compare(const std::vector<Row>& ref, const std::string& integrator, c
                             "initial.u=" + list(r0.vx1, r0.vx2), "initial.v=" + list(r0.vy1, r0.vy2),
                             "model.integrator=" + integrator, "model.tangential=" + tangential}));
   Comparison c;
-  const auto& s = run.state();
   for (std::size_t k = 1; k < ref.size(); ++k) {
     run.step();
+    const auto& s = run.state();  // valid until the next step (free flight carries disks lazily)
     const Row& r = ref[k];
     c.max_dx = std::max({c.max_dx, std::abs(s.x[0] - sx - r.x1), std::abs(s.y[1] - sy - r.y2)});
     c.max_dv = std::max({c.max_dv, std::abs(s.vx[0] - r.vx1), std::abs(s.vy[0] - r.vy1), std::abs(s.vx[1] - r.vx2),
                          std::abs(s.vy[1] - r.vy2)});
     c.max_dw = std::max({c.max_dw, std::abs(s.omega[0] - r.w1), std::abs(s.omega[1] - r.w2)});
   }
+  const auto& s = run.state();
   c.last = {s.x[0] - sx, s.y[0] - sy, s.vx[0], s.vy[0], s.omega[0], s.x[1] - sx, s.y[1] - sy, s.vx[1], s.vy[1], s.omega[1]};
   return c;
 }
