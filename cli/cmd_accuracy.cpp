@@ -55,7 +55,7 @@ int cmd_accuracy(const std::vector<std::string>& args) {
       "on a glued disk (vs analytic), one disk bouncing down the slope (vs a reference run), and the time-averaged mean "
       "E of uniform flow over seeds (vs a reference, with its noise floor and run classes); cost in wall seconds per "
       "unit simulated time and moving-particle-steps per second. docs/accuracy.md has the --full results.\n\nOptions");
-  std::string integrators, dts, plots;
+  std::string integrators, dts, plots, free_flights;
   double tolerance = 0.0;
   int seeds = 0;
   double t_flow = 0.0;
@@ -65,6 +65,8 @@ int cmd_accuracy(const std::vector<std::string>& args) {
       "tolerance", po::value(&tolerance),
       "report the cheapest integrator and dt meeting this relative error on every measure, and its speed-up over gear3 "
       "at dt 1e-4")("integrators", po::value(&integrators), "comma-separated (default gear3,gear6,verlet)")(
+      "free-flight", po::value(&free_flights),
+      "comma-separated numerics.free_flight of the points: step, jump (default step)")(
       "dt", po::value(&dts), "comma-separated time steps (default 1e-5,4e-5,1e-4,4e-4,1e-3,2e-3)")(
       "seeds", po::value(&seeds), "seeds of the flow measure (default 4; --full 8)")(
       "t-flow", po::value(&t_flow), "length of each flow run (default 100; --full 400)")("quiet,q", "no progress output");
@@ -76,6 +78,7 @@ int cmd_accuracy(const std::vector<std::string>& args) {
   sim::study::AccuracyConfig config = vm.count("full") ? sim::study::full_config() : sim::study::default_config();
   if (!integrators.empty()) config.integrators = split(integrators);
   if (!dts.empty()) config.dts = reals(dts, "--dt");
+  if (!free_flights.empty()) config.free_flights = split(free_flights);
   if (vm.count("seeds")) {
     if (seeds < 2) throw sim::InputError("--seeds: at least 2 (the noise floor needs a spread)");
     config.seeds = seeds;

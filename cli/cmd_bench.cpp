@@ -39,6 +39,71 @@ const std::vector<BenchScene>& bench_scenes() {
   return s;
 }
 
+// The free-flight table: each scene stepped and with jumps from one
+// configuration (its own warm-up), windows interleaved.
+struct FlightScene {
+  const char* name;
+  const char* what;
+  std::vector<std::string> sets;
+  double warmup;     // simulated time before timing
+  long long steps;   // per window
+};
+const std::vector<FlightScene>& flight_scenes() {
+  static const std::vector<FlightScene> s{
+      {"fig2_rho1", "the default scene: fig. 2 at rho = 1, n 20 (uniform flow)", {}, 200.0, 200000},
+      {"fig4_warmup", "L 1002, n 1000, all effects, from t = 20", {"scene.n_s=1000", "scene.n=1000"}, 20.0, 20000},
+      {"regime_B", "n 1, sin theta 0.125, u0 1: rolling with hops", {"scene.n=1", "scene.sin_theta=0.125", "initial.u0=1"},
+       20.0, 2000000},
+      {"regime_C", "n 1, sin theta 0.3, u0 3: accelerating", {"scene.n=1", "scene.sin_theta=0.3", "initial.u0=3"}, 20.0,
+       2000000},
+      {"dense_pile", "n 25 at rho 5 on L 5.01, sin theta 0: all in contact",
+       {"scene.n_s=5", "scene.rho=5", "scene.alpha=10", "scene.sin_theta=0"}, 40.0, 200000},
+  };
+  return s;
+}
+
+int bench_free_flight(int repeats, const std::vector<std::string>& only, bool json) {
+  std::vector<std::pair<sim::Throughput, sim::Throughput>> rows;
+  for (const auto& b : flight_scenes()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
+    std::vector<std::string> sets = b.sets;
+    sets.push_back(std::string("scene.name=") + b.name);
+    const sim::Scene scene = sim::parse_scene_text("", b.name, sets);
+    if (!json) std::fprintf(stderr, "bench %s ...\n", b.name);
+    sim::Run warm(scene);
+    warm.advance(std::llround(b.warmup / scene.dt));
+    rows.push_back(sim::measure_step_and_jump(scene, warm.state(), b.steps, repeats));
+  }
+  if (!only.empty() && rows.empty()) throw sim::InputError("--only: no such bench scene");
+  if (json) {
+    std::printf("{\n");
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      const auto& [a, b] = rows[r];
+      std::printf("  \"%s\": {\"n\": %lld, \"warmup_time\": %g, \"steps_per_repeat\": %lld, "
+                  "\"step_cpu_rate\": %.6g, \"jump_cpu_rate\": %.6g, \"speedup_cpu\": %.4g, "
+                  "\"stepped_share\": %.4g, \"contact_share\": %.4g, \"events_per_time\": %.6g}%s\n",
+                  a.scene.c_str(), static_cast<long long>(a.n), a.warmup_time,
+                  static_cast<long long>(a.steps_per_repeat), a.cpu_median(), b.cpu_median(),
+                  b.cpu_median() / a.cpu_median(), b.stepped_share, b.contact_share, b.events_per_time,
+                  r + 1 < rows.size() ? "," : "");
+    }
+    std::printf("}\n");
+    return 0;
+  }
+  std::printf("granflow %s (%s), one core, median of %d interleaved windows per mode\n\n", kVersion, kGitCommit,
+              repeats);
+  std::printf("%-12s %5s %8s %12s %12s %8s %9s %9s %11s\n", "scene", "n", "from t", "step mps/s", "jump mps/s",
+              "jump/step", "stepped", "contact", "events/t");
+  for (const auto& [a, b] : rows)
+    std::printf("%-12s %5lld %8g %12.3e %12.3e %8.2f %8.2f%% %8.2f%% %11.4g\n", a.scene.c_str(),
+                static_cast<long long>(a.n), a.warmup_time, a.cpu_median(), b.cpu_median(),
+                b.cpu_median() / a.cpu_median(), 100.0 * b.stepped_share, 100.0 * b.contact_share, b.events_per_time);
+  std::printf("\nmps/s: moving-particle-steps (disks x steps) per second of the benchmark thread's CPU time.\n"
+              "stepped: disk-steps integrated by stepping with jumps on; contact: of those, in contact;\n"
+              "events/t: disks freed or woken per unit of simulated time.\n");
+  return 0;
+}
+
 }  // namespace
 
 int cmd_bench(const std::vector<std::string>& args) {
@@ -51,17 +116,22 @@ int cmd_bench(const std::vector<std::string>& args) {
       "repeats", po::value(&repeats), "timed windows per scene (median reported; default 5)")(
       "steps", po::value(&steps), "steps per timed window (default 20000)")(
       "warmup", po::value(&warmup), "simulated time before timing starts (default 20)")(
-      "only", po::value(&only)->composing(), "bench only these scenes (repeatable)");
+      "only", po::value(&only)->composing(), "bench only these scenes (repeatable)")(
+      "free-flight", "the free-flight table: each scene stepped and with jumps (numerics.free_flight), "
+                     "interleaved, with the share of disk-steps stepped and in contact");
   const po::variables_map vm = parse_command_line(args, opts);
   if (vm.count("help")) {
     std::cout << opts << "\nScenes:\n";
     for (const auto& b : bench_scenes()) std::cout << "  " << b.name << ": " << b.what << "\n";
+    std::cout << "\nScenes of --free-flight:\n";
+    for (const auto& b : flight_scenes()) std::cout << "  " << b.name << ": " << b.what << "\n";
     return 0;
   }
   if (repeats < 1) throw sim::InputError("--repeats " + std::to_string(repeats) + ": must be at least 1");
   if (steps < 1) throw sim::InputError("--steps " + std::to_string(steps) + ": must be at least 1");
   if (!(warmup >= 0)) throw sim::InputError("--warmup " + std::to_string(warmup) + ": must be >= 0");
   const bool json = vm.count("json") > 0;
+  if (vm.count("free-flight")) return bench_free_flight(repeats, only, json);
 
   // The fig4 variants are timed on one configuration: fig4 warmed up to
   // t = warmup, so the table shows what each effect costs on the same disks

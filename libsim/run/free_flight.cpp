@@ -377,8 +377,14 @@ void FreeFlight::wake_due(std::int64_t s) {
 }
 
 void FreeFlight::after_step(std::int64_t s) {
-  // 1. The pair list, with every disk where it is now.
-  if (list_due(s)) rebuild_list(s);
+  // 1. The pair list, with every disk where it is now. With every disk active
+  // the pair term keeps it by its own rule (skin/2); only the neighbour table
+  // follows.
+  if (n_free_ == 0 && list_) {
+    if (list_builds_seen_ != list_->builds()) rebuild_adjacency();
+  } else if (list_due(s)) {
+    rebuild_list(s);
+  }
   // 2. Free disks an active one comes near.
   if (n_free_ > 0 && list_ && !adj_start_.empty()) {
     const double L = setup_.L;

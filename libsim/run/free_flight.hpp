@@ -65,6 +65,7 @@ class FreeFlight {
   void reset();
 
   std::span<const std::uint32_t> active() const { return active_; }
+  const Setup& setup() const { return setup_; }
   std::size_t free_count() const { return n_free_; }
   const std::uint8_t* is_active() const { return is_active_.data(); }
   std::uint8_t* touched() { return touched_.data(); }

@@ -176,6 +176,24 @@ void Run::step_active(std::int64_t limit) {
     flight_.wake_due(state_.step);
     return;
   }
+  if (flight_.free_count() == 0) {
+    // Every disk active (a dense pile, the start of a run): the all-disk step,
+    // whose loops vectorise, and contact read off the accelerations (a disk
+    // whose forces are not gravity's alone was touched).
+    step_all();
+    std::uint8_t* touched = flight_.touched();
+    const auto& g = flight_.setup().g;
+    std::int64_t in_contact = 0;
+    for (std::size_t i = 0, n = state_.size(); i < n; ++i) {
+      touched[i] = accel_.ax[i] != g[0] || accel_.ay[i] != g[1];
+      in_contact += touched[i];
+    }
+    auto& c = flight_.counters();
+    c.active_disk_steps += static_cast<std::int64_t>(state_.size());
+    c.contact_disk_steps += in_contact;
+    flight_.after_step(state_.step);
+    return;
+  }
   const std::int64_t next = state_.step + 1;
   const double dt = scene_.dt, L = scene_.L();
   const DiskRange disks = DiskRange::of(active);

@@ -26,25 +26,67 @@ double Throughput::median() const { return median_of(rates); }
 double Throughput::cpu_median() const { return median_of(cpu_rates); }
 
 namespace {
-Throughput time_windows(Run& run, const Scene& scene, std::int64_t steps, int repeats) {
+Throughput start_record(const Run& run, const Scene& scene, std::int64_t steps) {
   Throughput out;
   out.scene = scene.name;
   out.n = scene.n;
   out.steps_per_repeat = steps;
   out.composition = run.description();
-  for (int r = 0; r < repeats; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = thread_cpu_seconds();
-    run.advance(steps);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double c = thread_cpu_seconds() - c0;
-    const double work = static_cast<double>(scene.n) * static_cast<double>(steps);
-    out.rates.push_back(work / s);
-    out.cpu_rates.push_back(work / c);
-  }
+  out.free_flight = std::string(to_string(scene.free_flight));
+  return out;
+}
+
+void time_one_window(Run& run, const Scene& scene, std::int64_t steps, Throughput& out) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_seconds();
+  run.advance(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double c = thread_cpu_seconds() - c0;
+  const double work = static_cast<double>(scene.n) * static_cast<double>(steps);
+  out.rates.push_back(work / s);
+  out.cpu_rates.push_back(work / c);
+}
+
+// The schedule's counters over the windows (their difference from `before`).
+void add_shares(const Run& run, const FlightCounters& before, std::int64_t steps_timed, Throughput& out) {
+  const FreeFlight* f = run.free_flight();
+  if (!f) return;
+  const FlightCounters& now = f->counters();
+  const double all = static_cast<double>(out.n) * static_cast<double>(steps_timed);
+  out.stepped_share = static_cast<double>(now.active_disk_steps - before.active_disk_steps) / all;
+  out.contact_share = static_cast<double>(now.contact_disk_steps - before.contact_disk_steps) / all;
+  const double time = static_cast<double>(steps_timed) * run.scene().dt;
+  out.events_per_time = static_cast<double>(now.frees + now.wakes - before.frees - before.wakes) / time;
+}
+
+Throughput time_windows(Run& run, const Scene& scene, std::int64_t steps, int repeats) {
+  Throughput out = start_record(run, scene, steps);
+  const FlightCounters before = run.free_flight() ? run.free_flight()->counters() : FlightCounters{};
+  for (int r = 0; r < repeats; ++r) time_one_window(run, scene, steps, out);
+  add_shares(run, before, steps * repeats, out);
   return out;
 }
 }  // namespace
+
+std::pair<Throughput, Throughput> measure_step_and_jump(Scene scene, const State& start, std::int64_t steps,
+                                                        int repeats) {
+  scene.free_flight = FreeFlightMode::step;
+  Run stepped(scene);
+  stepped.adopt(start);
+  Scene jumping_scene = scene;
+  jumping_scene.free_flight = FreeFlightMode::jump;
+  Run jumping(jumping_scene);
+  jumping.adopt(start);
+  Throughput a = start_record(stepped, scene, steps), b = start_record(jumping, jumping_scene, steps);
+  const FlightCounters before = jumping.free_flight()->counters();
+  for (int r = 0; r < repeats; ++r) {
+    time_one_window(stepped, scene, steps, a);
+    time_one_window(jumping, jumping_scene, steps, b);
+  }
+  add_shares(jumping, before, steps * repeats, b);
+  a.warmup_time = b.warmup_time = static_cast<double>(start.step) * scene.dt;
+  return {a, b};
+}
 
 Throughput measure_throughput(const Scene& scene, double warmup_time, std::int64_t steps, int repeats) {
   Run run(scene);

@@ -4,6 +4,7 @@
 // is past its initial drop when timing starts.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "libsim/scene/scene.hpp"
@@ -19,6 +20,11 @@ struct Throughput {
   std::vector<double> rates;      // moving-particle-steps per wall-clock second, one per repeat
   std::vector<double> cpu_rates;  // the same per second of this thread's CPU time: what a loaded machine
                                   // does not take away (equal to the wall rate on a quiet one)
+  // With free-flight jumps (numerics.free_flight = jump), over the timed windows:
+  std::string free_flight = "step";
+  double stepped_share = 1.0;   // disk-steps integrated by stepping, of all
+  double contact_share = -1.0;  // disk-steps in contact, of all (-1: not counted, step mode)
+  double events_per_time = 0.0; // frees + wakes per unit of simulated time
   double median() const;
   double cpu_median() const;
   std::string composition;
@@ -29,5 +35,9 @@ Throughput measure_throughput(const Scene& scene, double warmup_time, std::int64
 // The same from a given configuration (another run's state), so that scenes
 // which differ in their effects are timed on the same disks.
 Throughput measure_throughput_from(const Scene& scene, const State& start, std::int64_t steps, int repeats);
+// The scene stepped and with jumps, from the same configuration, their windows
+// interleaved (step, jump, step, ...) so a noisy machine slows both alike.
+std::pair<Throughput, Throughput> measure_step_and_jump(Scene scene, const State& start, std::int64_t steps,
+                                                        int repeats);
 
 }  // namespace granflow::sim

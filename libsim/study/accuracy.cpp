@@ -46,8 +46,9 @@ Scene make_scene(std::vector<std::string> sets) { return parse_scene_text("", "t
 
 // One head-on collision at unit approach speed in the engine, touching down a
 // fraction of a step set by `gap`; returns e_n.
-double collision(const std::string& integrator, double dt, double gap, bool on_base) {
+double collision(const std::string& integrator, double dt, double gap, bool on_base, const std::string& mode) {
   std::vector<std::string> sets{"effects.gravity=off", "initial.layout=list", "model.integrator=" + integrator,
+                                "numerics.free_flight=" + mode,
                                 "scene.dt=" + num(dt)};
   if (on_base) {
     for (const std::string& s : {std::string("scene.n=1"), "initial.x=" + num(5 * kSpacing), "initial.y=" + num(1.0 + gap),
@@ -71,9 +72,9 @@ double collision(const std::string& integrator, double dt, double gap, bool on_b
   return on_base ? s.vy[0] : s.vx[1] - s.vx[0];
 }
 
-double phase_averaged_e_n(const std::string& integrator, double dt, int phases, bool on_base) {
+double phase_averaged_e_n(const std::string& integrator, double dt, int phases, bool on_base, const std::string& mode) {
   double sum = 0.0;
-  for (int k = 0; k < phases; ++k) sum += collision(integrator, dt, 0.01 + dt * (k + 0.5) / phases, on_base);
+  for (int k = 0; k < phases; ++k) sum += collision(integrator, dt, 0.01 + dt * (k + 0.5) / phases, on_base, mode);
   return sum / phases;
 }
 
@@ -82,8 +83,8 @@ struct SingleEnd {
 };
 
 // One disk released on the slope; x is followed unwrapped.
-SingleEnd single_disk(const AccuracyConfig& c, const std::string& integrator, double dt) {
-  Run run(make_scene({"scene.n=1", "scene.sin_theta=" + num(c.sin_theta_single), "initial.layout=list",
+SingleEnd single_disk(const AccuracyConfig& c, const std::string& integrator, double dt, const std::string& mode = "step") {
+  Run run(make_scene({"scene.n=1", "numerics.free_flight=" + mode, "scene.sin_theta=" + num(c.sin_theta_single), "initial.layout=list",
                       "initial.x=" + num(c.x_single), "initial.y=" + num(c.y_single), "initial.u=" + num(c.u_single),
                       "model.integrator=" + integrator, "scene.dt=" + num(dt), "scene.t_end=" + num(c.t_single)}));
   const State& s = run.state();
@@ -98,19 +99,21 @@ SingleEnd single_disk(const AccuracyConfig& c, const std::string& integrator, do
   return {X, s.y[0], std::hypot(s.vx[0], s.vy[0]), kinetic_energy(s, 0), std::hypot(X - c.x_single, s.y[0] - c.y_single)};
 }
 
-Scene flow_scene(const std::string& integrator, double dt, int seed, double t_end, const AccuracyConfig& c) {
-  return make_scene({"scene.n_s=20", "scene.rho=1", "scene.sin_theta=0.45", "scene.seed=" + std::to_string(seed),
+Scene flow_scene(const std::string& integrator, double dt, int seed, double t_end, const AccuracyConfig& c,
+                 const std::string& mode) {
+  return make_scene({"scene.n_s=20", "numerics.free_flight=" + mode, "scene.rho=1", "scene.sin_theta=0.45", "scene.seed=" + std::to_string(seed),
                                     "scene.t_end=" + num(t_end), "scene.dt=" + num(dt), "model.integrator=" + integrator,
                                     "output.energy_every=" + num(c.sample_every), "output.snapshot_every=0",
                                     "stop.mean_E_above=500", "stop.mean_E_below=1e-8",
                                     "stop.below_after=" + num(std::min(c.t_warm, t_end))});
 }
 
-FlowResult flow(const AccuracyConfig& c, const std::string& integrator, double dt, int seeds, double t_end) {
+FlowResult flow(const AccuracyConfig& c, const std::string& integrator, double dt, int seeds, double t_end,
+                const std::string& mode = "step") {
   FlowResult out;
   std::vector<double> averages;
   for (int seed = 1; seed <= seeds; ++seed) {
-    const Scene scene = flow_scene(integrator, dt, seed, t_end, c);
+    const Scene scene = flow_scene(integrator, dt, seed, t_end, c, mode);
     Run run(scene);
     const auto t0 = std::chrono::steady_clock::now();
     RunEnd end = RunEnd::failed;
@@ -168,7 +171,7 @@ void time_points(const AccuracyConfig& c, std::vector<Point>& points) {
     if (!points[k].stable) continue;
     const double dt = points[k].dt;
     const double t_end = c.timing_warmup + static_cast<double>(c.timing_steps * (c.timing_repeats + 1)) * dt;
-    runs[k] = std::make_unique<Run>(flow_scene(points[k].integrator, dt, 1, t_end, c));
+    runs[k] = std::make_unique<Run>(flow_scene(points[k].integrator, dt, 1, t_end, c, points[k].free_flight));
     runs[k]->advance(std::llround(c.timing_warmup / dt));
   }
   for (int rep = 0; rep < c.timing_repeats; ++rep)
@@ -290,7 +293,8 @@ std::optional<Point> cheapest_meeting(const std::vector<Point>& points, double t
   auto trusted = [&](const Point& p) {
     if (!p.meets(tol)) return false;
     for (const Point& q : points)
-      if (q.integrator == p.integrator && q.stable && q.dt < p.dt && !q.meets(tol)) return false;
+      if (q.integrator == p.integrator && q.free_flight == p.free_flight && q.stable && q.dt < p.dt && !q.meets(tol))
+        return false;
     return true;
   };
   std::optional<Point> best;
@@ -298,6 +302,9 @@ std::optional<Point> cheapest_meeting(const std::vector<Point>& points, double t
     if (p.cpu_per_time > 0.0 && trusted(p) && (!best || p.cpu_per_time < best->cpu_per_time)) best = p;
   return best;
 }
+
+// A point's name in the table: its integrator, "+jump" with free-flight jumps.
+std::string label(const Point& p) { return p.free_flight == "step" ? p.integrator : p.integrator + "+jump"; }
 
 std::vector<Order> observed_orders(const std::vector<Point>& points, double floor) {
   std::vector<Order> out;
@@ -311,7 +318,7 @@ std::vector<Order> observed_orders(const std::vector<Point>& points, double floo
       const double lowest = m == kEnPair || m == kEnBase ? 1e-12 : floor;
       std::vector<std::pair<double, double>> xy;
       for (const Point& p : points)
-        if (p.integrator == name && p.stable && p.error[m] > lowest && p.error[m] < 0.3)
+        if (p.integrator == name && p.free_flight == "step" && p.stable && p.error[m] > lowest && p.error[m] < 0.3)
           xy.emplace_back(std::log(p.dt), std::log(p.error[m]));
       Order o{name, kMeasures[m], integ ? integ->nominal_order() : 0, kNaN, static_cast<int>(xy.size())};
       if (xy.size() >= 3) o.observed = fit_slope(xy);
@@ -327,6 +334,8 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
   };
   for (const auto& name : c.integrators)
     if (!make_integrator(name)) throw InputError("accuracy: unknown integrator '" + name + "'");
+  for (const auto& mode : c.free_flights)
+    if (mode != "step" && mode != "jump") throw InputError("accuracy: free flight '" + mode + "': must be step or jump");
   for (double dt : c.dts) {
     if (!(dt > 0.0)) throw InputError("accuracy: dt = " + num(dt) + " must be positive");
     if (c.single) require_whole_steps(c.t_single, dt, "t_single");
@@ -356,9 +365,11 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
 
   for (const auto& name : c.integrators) {
     for (double dt : c.dts) {
+     for (const auto& mode : c.free_flights) {
       Point p;
       p.integrator = name;
       p.dt = dt;
+      p.free_flight = mode;
       for (double& e : p.error) e = kNaN;
       // Refused by check_dt() (the flow scene has every contact mode): not run.
       Scene probe = make_scene({"model.integrator=" + name, "scene.dt=" + num(dt)});
@@ -368,27 +379,28 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
         r.points.push_back(p);
         continue;
       }
-      say(name + " dt = " + num(dt));
+      say(name + " dt = " + num(dt) + (mode == "step" ? "" : ", free flight " + mode));
       if (c.restitution) {
-        p.en_pair = phase_averaged_e_n(name, dt, c.phases, false);
-        p.en_base = phase_averaged_e_n(name, dt, c.phases, true);
+        p.en_pair = phase_averaged_e_n(name, dt, c.phases, false, mode);
+        p.en_base = phase_averaged_e_n(name, dt, c.phases, true, mode);
         p.error[kEnPair] = std::abs(p.en_pair - r.en_pair_analytic) / r.en_pair_analytic;
         p.error[kEnBase] = std::abs(p.en_base - r.en_base_analytic) / r.en_base_analytic;
       }
       if (c.single) {
-        const SingleEnd e = single_disk(c, name, dt);
+        const SingleEnd e = single_disk(c, name, dt, mode);
         p.error[kPosition] = std::hypot(e.x - r.ref_x, e.y - r.ref_y) / r.ref_travel;
         p.error[kVelocity] = std::abs(e.speed - r.ref_speed) / r.ref_speed;
         p.error[kEnergy] = std::abs(e.E - r.ref_E) / r.ref_E;
       }
       if (c.flow) {
-        p.flow = flow(c, name, dt, c.seeds, c.t_flow);
+        p.flow = flow(c, name, dt, c.seeds, c.t_flow, mode);
         p.error[kMeanE] = std::abs(p.flow.mean_E - r.ref_flow.mean_E) / r.ref_flow.mean_E;
         p.noise_mean_E = 2.0 * std::hypot(p.flow.se, r.ref_flow.se) / r.ref_flow.mean_E;
         p.class_changed = p.flow.uniform != r.ref_flow.uniform || p.flow.accelerated != r.ref_flow.accelerated ||
                           p.flow.stopped != r.ref_flow.stopped;
       }
       r.points.push_back(p);
+     }
     }
   }
   say("timing every point on the flow scene (" + std::to_string(c.timing_repeats) + " interleaved windows of " +
@@ -414,7 +426,7 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
   if (c.tolerance > 0.0) {
     r.recommended = cheapest_meeting(r.points, c.tolerance);
     for (const Point& p : r.points)
-      if (r.recommended && p.integrator == "gear3" && std::abs(p.dt - 1e-4) < 1e-12 && p.cpu_per_time > 0.0) {
+      if (r.recommended && p.integrator == "gear3" && p.free_flight == "step" && std::abs(p.dt - 1e-4) < 1e-12 && p.cpu_per_time > 0.0) {
         r.speedup_vs_gear3_1e4 = p.cpu_per_time / r.recommended->cpu_per_time;
         r.wall_speedup_vs_gear3_1e4 = p.wall_per_time / r.recommended->wall_per_time;
       }
@@ -449,14 +461,14 @@ std::string format_table(const AccuracyReport& r) {
   for (const Point& p : r.points) {
     if (!p.stable) {
       std::snprintf(line, sizeof line, "%-7s %-8s beyond the stability bound (refused by granflow run)\n",
-                    p.integrator.c_str(), g(p.dt).c_str());
+                    label(p).c_str(), g(p.dt).c_str());
       o << line;
       continue;
     }
     const std::string stat = std::isnan(p.error[kMeanE]) ? "-" : g(p.error[kMeanE], 2) + " (" + g(p.noise_mean_E, 2) + ")";
     const std::string cls = c.flow ? p.flow.classes() + (p.class_changed ? " *" : "") : "-";
     std::snprintf(line, sizeof line, "%-7s %-8s %-9s %-9s %-9s %-9s %-9s %-17s %-13s %-10s %-10s %-7s\n",
-                  p.integrator.c_str(), g(p.dt).c_str(), g(p.error[kEnPair], 2).c_str(), g(p.error[kEnBase], 2).c_str(),
+                  label(p).c_str(), g(p.dt).c_str(), g(p.error[kEnPair], 2).c_str(), g(p.error[kEnBase], 2).c_str(),
                   g(p.error[kPosition], 2).c_str(), g(p.error[kVelocity], 2).c_str(), g(p.error[kEnergy], 2).c_str(),
                   stat.c_str(), cls.c_str(), g(p.wall_per_time, 3).c_str(), g(p.cpu_per_time, 3).c_str(),
                   g(p.particle_steps_per_s / 1e6, 3).c_str());
@@ -477,7 +489,7 @@ std::string format_table(const AccuracyReport& r) {
   if (c.tolerance > 0.0) {
     o << "\ntolerance " << g(c.tolerance) << " on every measure: ";
     if (r.recommended)
-      o << r.recommended->integrator << " at dt = " << g(r.recommended->dt) << " (" << g(r.recommended->cpu_per_time)
+      o << label(*r.recommended) << " at dt = " << g(r.recommended->dt) << " (" << g(r.recommended->cpu_per_time)
         << " CPU s per unit time; "
         << (r.speedup_vs_gear3_1e4 > 0 ? g(r.speedup_vs_gear3_1e4, 3) + "x" : std::string("-"))
         << " the speed of gear3 at dt 1e-4 in CPU time, "
@@ -528,6 +540,7 @@ std::string to_json(const AccuracyReport& r) {
   for (std::size_t k = 0; k < r.points.size(); ++k) {
     const Point& p = r.points[k];
     o << "    {\"integrator\": " << jstr(p.integrator) << ", \"dt\": " << jnum(p.dt)
+      << ", \"free_flight\": " << jstr(p.free_flight)
       << ", \"stable\": " << (p.stable ? "true" : "false") << ", \"en_pair\": " << jnum(p.en_pair)
       << ", \"en_base\": " << jnum(p.en_base) << ", \"errors\": {";
     for (int m = 0; m < kMeasureCount; ++m) o << (m ? ", " : "") << "\"" << kMeasures[m] << "\": " << jnum(p.error[m]);
@@ -550,6 +563,7 @@ std::string to_json(const AccuracyReport& r) {
   o << "  ],\n  \"recommended\": ";
   if (r.recommended)
     o << "{\"integrator\": " << jstr(r.recommended->integrator) << ", \"dt\": " << jnum(r.recommended->dt)
+      << ", \"free_flight\": " << jstr(r.recommended->free_flight)
       << ", \"cpu_per_unit_time\": " << jnum(r.recommended->cpu_per_time)
       << ", \"wall_per_unit_time\": " << jnum(r.recommended->wall_per_time)
       << ", \"speedup_vs_gear3_dt_1e-4\": " << jnum(r.speedup_vs_gear3_1e4)

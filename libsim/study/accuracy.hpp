@@ -32,6 +32,9 @@ namespace granflow::sim::study {
 struct AccuracyConfig {
   std::vector<std::string> integrators{"gear3", "gear6", "verlet"};
   std::vector<double> dts{1e-5, 4e-5, 1e-4, 4e-4, 1e-3, 2e-3};  // about two a decade, dividing t_single and t_flow
+  // numerics.free_flight of each point: step (every disk every step) and/or
+  // jump (free flight in one jump); the references are always stepped.
+  std::vector<std::string> free_flights{"step"};
   bool restitution = true;  // en_pair, en_base
   bool single = true;       // position, velocity, energy
   bool flow = true;         // mean_E (also gives the cost)
@@ -69,6 +72,7 @@ struct FlowResult {
 struct Point {
   std::string integrator;
   double dt = 0.0;
+  std::string free_flight = "step";
   bool stable = true;  // dt within check_dt()'s bound; unstable points are not run
   double en_pair = 0.0, en_base = 0.0;
   double error[kMeasureCount] = {};  // relative errors, NaN when the measure was not run

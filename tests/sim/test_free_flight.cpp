@@ -1,0 +1,147 @@
+// Free flight in one jump (numerics.free_flight = jump): what it must keep.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "libsim/core/errors.hpp"
+#include "libsim/io/checkpoint.hpp"
+#include "libsim/observe/energy.hpp"
+#include "libsim/run/run.hpp"
+#include "scenes.hpp"
+
+using namespace granflow;
+
+namespace {
+
+sim::Scene with_mode(std::vector<std::string> sets, const char* mode) {
+  sets.push_back(std::string("numerics.free_flight=") + mode);
+  return sim::parse_scene_text("", "test", sets);
+}
+
+bool same_bits(const sim::State& a, const sim::State& b) {
+  return a.step == b.step && a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.phi == b.phi &&
+         a.omega == b.omega;
+}
+
+// Twenty disks at rho = 1 on the slope of fig. 2: bounces, collisions and free flight.
+const std::vector<std::string> kFlow{"scene.n=20", "scene.t_end=30"};
+
+}  // namespace
+
+// A disk thrown high flies on its parabola in one jump: the same path as
+// stepping to round-off, for a small fraction of the work.
+TEST(FreeFlight, ALongFlightIsTheSteppedParabolaForAFewPercentOfTheSteps) {
+  const std::vector<std::string> thrown{"scene.n=1", "initial.layout=list", "initial.x=3", "initial.y=40",
+                                        "initial.u=0.5", "initial.v=2", "scene.t_end=5"};
+  sim::Run step(with_mode(thrown, "step")), jump(with_mode(thrown, "jump"));
+  step.run(nullptr, {});
+  jump.run(nullptr, {});
+  const sim::State &a = step.state(), &b = jump.state();
+  ASSERT_EQ(a.step, b.step);
+  // Still in the air at t = 5 (y = 40 + 2 t - cos(theta) t^2 / 2 > 20).
+  EXPECT_GT(b.y[0], 20.0);
+  EXPECT_NEAR(b.y[0], a.y[0], 1e-10);
+  EXPECT_NEAR(b.x[0], a.x[0], 1e-10);
+  EXPECT_NEAR(b.vx[0], a.vx[0], 1e-11);
+  EXPECT_NEAR(b.vy[0], a.vy[0], 1e-11);
+  // Against the exact parabola too: the jump's own error is round-off.
+  const double t = 5.0, c = std::sqrt(1.0 - 0.45 * 0.45);
+  EXPECT_NEAR(b.y[0], 40.0 + 2.0 * t - 0.5 * c * t * t, 1e-10);
+  const auto& counters = jump.free_flight()->counters();
+  EXPECT_LT(counters.active_disk_steps, b.step / 20);  // stepped for under 5 % of the steps
+  EXPECT_EQ(counters.contact_disk_steps, 0);
+}
+
+// The bounces are the stepped ones: a disk dropped onto the base lands, and the
+// contacts are integrated by the same integrator, so the rebound speed agrees
+// with stepping to round-off (the flight before it differs only by round-off).
+TEST(FreeFlight, ABounceOnTheBaseReboundsAsWhenStepped) {
+  const std::vector<std::string> drop{"scene.n=1", "initial.layout=list", "initial.x=5.3", "initial.y=6",
+                                      "scene.sin_theta=0", "scene.t_end=4", "output.energy_every=0.01"};
+  sim::Run step(with_mode(drop, "step")), jump(with_mode(drop, "jump"));
+  step.run(nullptr, {});
+  jump.run(nullptr, {});
+  const auto &es = step.energy(), &ej = jump.energy();
+  ASSERT_EQ(es.size(), ej.size());
+  double worst = 0.0, peak = 0.0;
+  for (std::size_t k = 0; k < es.size(); ++k) {
+    worst = std::max(worst, std::abs(es.mean_E[k] - ej.mean_E[k]));
+    peak = std::max(peak, es.mean_E[k]);
+  }
+  EXPECT_GT(jump.free_flight()->counters().contact_disk_steps, 0);  // it did land
+  EXPECT_LT(worst, 1e-9 * peak);
+}
+
+TEST(FreeFlight, SameSceneSameBits) {
+  sim::Run a(with_mode(kFlow, "jump")), b(with_mode(kFlow, "jump"));
+  a.run(nullptr, {});
+  b.run(nullptr, {});
+  EXPECT_TRUE(same_bits(a.state(), b.state()));
+  EXPECT_EQ(a.crossings().time, b.crossings().time);
+  EXPECT_GT(a.crossings().size(), 0u);
+  EXPECT_GT(a.free_flight()->counters().frees, 100);  // the jumps were taken
+}
+
+// A checkpoint holds the schedule (who is free, since when, until when): a run
+// restored from it ends with the same bits as the run that went straight on.
+TEST(FreeFlight, CheckpointAndRestoreGiveTheSameBits) {
+  const auto dir = std::filesystem::temp_directory_path() / ("granflow-ff-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "c.ckpt").string();
+  sim::Run straight(with_mode(kFlow, "jump"));
+  straight.run(nullptr, {});
+
+  std::vector<std::string> half = kFlow;
+  half.push_back("scene.t_end=30");
+  sim::Run first(with_mode(half, "jump"));
+  first.advance(123457);  // mid-flight for many disks
+  ASSERT_GT(first.free_flight()->free_count(), 0u);
+  sim::write_checkpoint(path, first, 0);
+  sim::Run second(with_mode(half, "jump"));
+  sim::restore_checkpoint(path, second);
+  EXPECT_TRUE(same_bits(second.state(), first.state()));
+  second.run(nullptr, {});
+  EXPECT_TRUE(same_bits(second.state(), straight.state()));
+  std::filesystem::remove_all(dir);
+}
+
+// What the schedule is for: in a dilute flow most disk-steps are not stepped.
+TEST(FreeFlight, InDiluteFlowFewDiskStepsAreStepped) {
+  sim::Run run(with_mode(kFlow, "jump"));
+  run.run(nullptr, {});
+  const auto& c = run.free_flight()->counters();
+  const double all = 20.0 * static_cast<double>(run.state().step);
+  EXPECT_LT(static_cast<double>(c.active_disk_steps), 0.25 * all);
+  EXPECT_LE(c.contact_disk_steps, c.active_disk_steps);
+}
+
+// A damaged checkpoint cannot send a disk back in time.
+TEST(FreeFlight, ACheckpointWithAFutureFreeStepIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / ("granflow-ff2-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "c.ckpt").string();
+  sim::Run first(with_mode(kFlow, "jump"));
+  first.advance(50000);
+  std::size_t k = 0;
+  while (k < 20 && !first.free_flight()->is_free(k)) ++k;
+  ASSERT_LT(k, 20u);
+  for (auto& a : first.checkpoint_arrays())
+    if (a.name == "flight/since") (*std::get<std::vector<std::int64_t>*>(a.ref))[k] = 50000 + 7;
+  sim::write_checkpoint(path, first, 0);
+  sim::Run second(with_mode(kFlow, "jump"));
+  try {
+    sim::restore_checkpoint(path, second);
+    FAIL() << "restored";
+  } catch (const sim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("flight/since or flight/wake of disk " + std::to_string(k + 1) +
+                                         " lies outside the run's present (damaged checkpoint)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
