@@ -19,6 +19,7 @@ add_library(granflow_analysis
   clusters/density.cpp
   clusters/cluster.cpp
   clusters/spacetime.cpp
+  clusters/bodies.cpp
   clusters/tracking.cpp
   fits/power_law.cpp
   classify/flow_class.cpp

@@ -68,9 +68,9 @@ FlowAnalysis analyse_flow(const CrossingEvents& ev, double t0, double t1, std::s
     field.t0 = frame_time[idx.front()];
     field.dt = r.frame_dt;
     field.bins = std::max<std::size_t>(4, static_cast<std::size_t>(std::llround(L / o.density_bin_width)));
-    std::vector<std::vector<Cluster>> found;
+    std::vector<std::vector<Body>> found;
     std::vector<double> prev_x;
-    std::vector<Cluster> prev_c;
+    std::vector<Body> prev_c;
     const std::size_t cbins = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(L / o.cluster.density.bin_width)));
     double mv = 0.0;
     std::size_t mv_n = 0;
@@ -87,10 +87,11 @@ FlowAnalysis analyse_flow(const CrossingEvents& ev, double t0, double t1, std::s
       add_frame(field, x);
       r.frame_time.push_back(frame_time[k]);
       if (step_ok) {
-        std::vector<Cluster> c = find_clusters(x, y, L, o.cluster, o.merge_gap);
+        std::vector<Body> c = find_bodies(x, y, L, o.cluster, o.merge_gap, o.tracking.continue_fraction);
         if (!prev_x.empty())
-          for (const Cluster& pc : prev_c) {
-            const double v = member_velocity(pc, cbins, prev_x, x, L, r.frame_dt);
+          for (const Body& pc : prev_c) {
+            if (!pc.strong) continue;  // the disks of the dense bodies, not of their faint outlines
+            const double v = member_velocity(pc.cluster, cbins, prev_x, x, L, r.frame_dt);
             if (std::isfinite(v)) {
               mv += v;
               ++mv_n;

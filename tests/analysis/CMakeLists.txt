@@ -14,6 +14,7 @@ add_executable(test_analysis
   test_trend.cpp
   test_rng.cpp
   test_flow_classes.cpp
+  test_tracking.cpp
 )
 target_link_libraries(test_analysis PRIVATE granflow::analysis GTest::gtest_main)
 # The rates libanalysis/README.md quotes, on more realisations (not a test).
