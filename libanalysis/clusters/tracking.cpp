@@ -289,4 +289,13 @@ ClusterTracks track_clusters(std::span<const double> t, std::span<const std::vec
   return track_clusters(t, bodies, L, u, opt);
 }
 
+Durations track_lifetimes(std::span<const TrackedCluster> tracks) {
+  Durations d;
+  for (const TrackedCluster& c : tracks) {
+    d.time.push_back(c.lifetime());
+    d.observed.push_back(c.dissolved() ? 1 : 0);
+  }
+  return d;
+}
+
 }  // namespace granflow::analysis

@@ -29,6 +29,7 @@
 
 #include "libanalysis/clusters/bodies.hpp"
 #include "libanalysis/clusters/cluster.hpp"
+#include "libanalysis/lifetimes/episodes.hpp"
 
 namespace granflow::analysis {
 
@@ -67,6 +68,9 @@ struct TrackedCluster {
   double speed_sd = nan, speed_low = nan, speed_high = nan;
   /// Ended inside the record neither by the record's end nor by a merger.
   [[nodiscard]] bool dissolved() const { return !alive_at_end && !merged; }
+  /// death - birth: from the first to the last frame it was seen in (the
+  /// true death lies before the next frame; a lower bound when born_before).
+  [[nodiscard]] double lifetime() const { return death - birth; }
 };
 
 struct ClusterTracks {
@@ -92,5 +96,10 @@ struct ClusterTracks {
 /// The same with every cluster a strong body (no hysteresis).
 [[nodiscard]] ClusterTracks track_clusters(std::span<const double> t, std::span<const std::vector<Cluster>> frames,
                                            double L, double u, const TrackingOptions& options = {});
+
+/// (time, observed) for kaplan_meier: each track's lifetime, observed when
+/// it dissolved; one alive at the end or merged into another is censored
+/// there (its body did not dissolve while it was watched).
+[[nodiscard]] Durations track_lifetimes(std::span<const TrackedCluster> tracks);
 
 }  // namespace granflow::analysis

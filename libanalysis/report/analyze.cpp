@@ -357,6 +357,9 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
       for (TrackedCluster& c : fc.clusters) {
         c.time.clear();
         c.centre.clear();
+        fc.dissolved += c.dissolved() ? 1 : 0;
+        fc.merged += c.merged ? 1 : 0;
+        fc.alive_at_end += c.alive_at_end ? 1 : 0;
       }
       fc.flux_over_cluster = a.classification.flux_over_cluster;
       fc.flux_matches_clusters = a.classification.flux_matches_clusters;
@@ -479,6 +482,11 @@ EnsembleSummary analyze_ensemble(std::span<const RunSummary> runs, double confid
         e.cluster_times.push_back(ep.duration());
         e.cluster_observed.push_back(ep.dissolved ? 1 : 0);
       }
+    if (r.flow_class.available && r.flow_class.tracks_available) {
+      const Durations d = track_lifetimes(r.flow_class.clusters);
+      e.tracked_times.insert(e.tracked_times.end(), d.time.begin(), d.time.end());
+      e.tracked_observed.insert(e.tracked_observed.end(), d.observed.begin(), d.observed.end());
+    }
     if (r.clustering.available && r.clustering.clustered) ++e.clustered;
     // Transient or undecided mean E says nothing against uniform flow before
     // an onset: such runs enter; accelerated and static ones never flowed uniformly.
@@ -501,6 +509,13 @@ EnsembleSummary analyze_ensemble(std::span<const RunSummary> runs, double confid
     e.cluster_median = median_lifetime(e.cluster_survival);
   } else {
     e.cluster_life.missing = "no cluster episode in any run";
+  }
+  if (!e.tracked_times.empty()) {
+    e.tracked_life.available = true;
+    e.tracked_survival = kaplan_meier(e.tracked_times, e.tracked_observed, confidence);
+    e.tracked_median = median_lifetime(e.tracked_survival);
+  } else {
+    e.tracked_life.missing = "no tracked cluster in any run";
   }
   if (e.times.empty()) {
     e.missing = "no run with uniform flow and an onset test";

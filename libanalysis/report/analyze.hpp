@@ -148,6 +148,9 @@ struct FlowClassSummary : Part {
   double presence = nan, cluster_speed = nan, member_velocity = nan;
   std::size_t typical_clusters = 0, max_clusters = 0;
   std::vector<TrackedCluster> clusters;  ///< every tracked one (the time series stay out of the text and JSON)
+  /// How the tracks ended: dissolved inside the record, merged into another
+  /// body, or still there at the last frame (track_lifetimes: censored).
+  std::size_t dissolved = 0, merged = 0, alive_at_end = 0;
   double flux_over_cluster = nan;
   bool flux_matches_clusters = false;
   double body_speed = nan;  ///< the speed the cluster test compared with its disks'
@@ -267,6 +270,14 @@ struct EnsembleSummary : Part {
   std::vector<int> cluster_observed;
   KaplanMeier cluster_survival;
   MedianLifetime cluster_median;
+  /// The same from the tracker's births and deaths (track_lifetimes): every
+  /// tracked cluster of every run, observed when it dissolved, censored when
+  /// it merged or was alive at the end.
+  Part tracked_life;
+  std::vector<double> tracked_times;
+  std::vector<int> tracked_observed;
+  KaplanMeier tracked_survival;
+  MedianLifetime tracked_median;
 };
 [[nodiscard]] EnsembleSummary analyze_ensemble(std::span<const RunSummary> runs, double confidence = 0.95);
 

@@ -210,12 +210,15 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.field("cluster_speed", fc.cluster_speed).field("member_velocity", fc.member_velocity);
   w.field("flux_over_cluster", fc.flux_over_cluster).field("flux_matches_clusters", fc.flux_matches_clusters);
   w.field("body_speed", fc.body_speed);
+  w.field("dissolved", fc.dissolved).field("merged", fc.merged).field("alive_at_end", fc.alive_at_end);
   w.key("clusters").begin_array();
   for (const TrackedCluster& k : fc.clusters) {
     w.begin_object().field("birth", k.birth).field("death", k.death).field("born_before", k.born_before);
     w.field("alive_at_end", k.alive_at_end).field("speed", k.speed).field("speed_sd", k.speed_sd);
     w.field("speed_low", k.speed_low).field("speed_high", k.speed_high).field("windows", k.windows);
     w.field("laps", k.laps).field("length", k.mean_length).field("particles", k.mean_particles);
+    w.field("merged", k.merged).field("dissolved", k.dissolved()).field("lifetime", k.lifetime());
+    w.field("frames_in_pieces", k.frames_in_pieces);
     w.end_object();
   }
   w.end_array();
@@ -335,6 +338,20 @@ std::string report_json(std::span<const RunSummary> runs, const EnsembleSummary*
     w.field("median", e->cluster_life.available ? e->cluster_median.median : nan);
     w.field("median_lower", e->cluster_life.available ? e->cluster_median.lower : nan);
     w.field("median_upper", e->cluster_life.available ? e->cluster_median.upper : nan);
+    w.end_object();
+    w.key("tracked_cluster_lifetimes").begin_object();
+    part(w, e->tracked_life);
+    array(w, "lifetimes", e->tracked_times);
+    array(w, "observed", e->tracked_observed);
+    w.key("kaplan_meier").begin_object();
+    array(w, "time", e->tracked_survival.time);
+    array(w, "survival", e->tracked_survival.survival);
+    array(w, "lower", e->tracked_survival.lower);
+    array(w, "upper", e->tracked_survival.upper);
+    w.end_object();
+    w.field("median", e->tracked_life.available ? e->tracked_median.median : nan);
+    w.field("median_lower", e->tracked_life.available ? e->tracked_median.lower : nan);
+    w.field("median_upper", e->tracked_life.available ? e->tracked_median.upper : nan);
     w.end_object();
     w.end_object();
   }

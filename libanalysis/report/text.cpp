@@ -103,14 +103,23 @@ std::string format_run(const RunSummary& r) {
     constexpr std::size_t shown = 8;
     for (std::size_t i = 0; i < order.size() && i < shown; ++i) {
       const TrackedCluster& k = *order[i];
+      const std::string end = k.alive_at_end ? " (alive at the end, lifetime >= " + g(k.lifetime(), 4) + ")"
+                              : k.merged     ? " (merged into another, lifetime " + g(k.lifetime(), 4) + ")"
+                                             : " (dissolved, lifetime " + g(k.lifetime(), 4) +
+                                               (k.born_before ? " or more)" : ")");
       line(out, "tracked", "t = " + g(k.birth, 6) + (k.born_before ? " (or before)" : "") + " .. " + g(k.death, 6) +
-                               (k.alive_at_end ? " (alive at the end)" : " (dissolved)") + ": speed " + g(k.speed) +
+                               end + ": speed " + g(k.speed) +
                                " [" + g(k.speed_low) + ", " + g(k.speed_high) + "], sd " + g(k.speed_sd, 2) + " over " +
                                std::to_string(k.windows) + " laps, " + g(k.laps, 3) + " laps, l " +
                                g(k.mean_length, 3) + ", " + g(k.mean_particles, 3) + " disks");
     }
     if (order.size() > shown)
       line(out, "tracked", "and " + std::to_string(order.size() - shown) + " shorter tracks (all in --json)");
+    if (fc.tracks_available)
+      line(out, "lifetimes", std::to_string(fc.clusters.size()) + " tracked cluster" +
+                                 (fc.clusters.size() == 1 ? "" : "s") + ": " + std::to_string(fc.dissolved) +
+                                 " dissolved, " + std::to_string(fc.merged) + " merged into another, " +
+                                 std::to_string(fc.alive_at_end) + " alive at the end (t = " + g(fc.t_end, 6) + ")");
     if (fc.spacetime_available) {
       std::string m;
       for (const ModeSummary& x : fc.modes) {
@@ -246,6 +255,17 @@ std::string format_ensemble(const EnsembleSummary& e) {
                                                                     : g(e.cluster_median.median, 6)) +
                               " [" + g(e.cluster_median.lower, 6) + ", " + g(e.cluster_median.upper, 6) + "] (" +
                               conf + ", Kaplan-Meier)");
+  }
+  if (e.tracked_life.available) {
+    std::size_t ends = 0;
+    for (int o : e.tracked_observed) ends += o != 0;
+    line(out, "tracked", std::to_string(e.tracked_times.size()) + " tracked clusters: " + std::to_string(ends) +
+                             " dissolved, " + std::to_string(e.tracked_times.size() - ends) +
+                             " censored (merged or alive at the end); median lifetime " +
+                             (std::isinf(e.tracked_median.median) ? std::string("not reached")
+                                                                  : g(e.tracked_median.median, 6)) +
+                             " [" + g(e.tracked_median.lower, 6) + ", " + g(e.tracked_median.upper, 6) + "] (" +
+                             conf + ", Kaplan-Meier)");
   }
   for (const std::string& x : e.excluded) line(out, "excluded", x);
   return out;

@@ -132,6 +132,21 @@ TEST(AnalyzeInput, ClusterThatFormsAndDissolvesIsReportedDissolved) {
     d.energy_time.push_back(k);
     d.mean_E.push_back(5.0);
   }
+  // Every disk moves at 0.3 (3 per frame of 10): its crossings of L/2 from
+  // the even layout, so the tracker has the disks' mean velocity.
+  {
+    std::vector<std::pair<double, int>> c;
+    for (int i = 0; i < 200; ++i) {
+      const double x0 = d.L * (i + 0.5) / 200.0;
+      for (double t = std::fmod(1.5 * d.L - x0, d.L) / 0.3; t < 1990.0; t += d.L / 0.3) c.emplace_back(t, i + 1);
+    }
+    std::sort(c.begin(), c.end());
+    for (const auto& [t, i] : c) {
+      d.crossing_time.push_back(t);
+      d.crossing_particle.push_back(i);
+      d.crossing_direction.push_back(1);
+    }
+  }
   rep::RunInput in = rep::run_input(d);
   for (int k = 0; k < 200; ++k) in.snapshot_time.push_back(10.0 * k);
   const double L = in.L;
@@ -155,6 +170,24 @@ TEST(AnalyzeInput, ClusterThatFormsAndDissolvesIsReportedDissolved) {
   EXPECT_DOUBLE_EQ(e.end, 1400.0);
   EXPECT_EQ(s.cluster_episodes.dissolved, 1u);
   EXPECT_NE(rep::format_run(s).find("t = 500 .. 1400 dissolved"), std::string::npos) << rep::format_run(s);
+  // The tracker: one cluster, born in the first frame with it (t = 500),
+  // last seen in frame 139 (t = 1390): dissolved after 890, in the text and
+  // the JSON.
+  ASSERT_TRUE(s.flow_class.tracks_available) << s.flow_class.tracks_missing << s.flow_class.missing;
+  ASSERT_EQ(s.flow_class.clusters.size(), 1u);
+  const auto& k = s.flow_class.clusters[0];
+  EXPECT_DOUBLE_EQ(k.birth, 500.0);
+  EXPECT_DOUBLE_EQ(k.death, 1390.0);
+  EXPECT_TRUE(k.dissolved());
+  EXPECT_EQ(s.flow_class.dissolved, 1u);
+  EXPECT_EQ(s.flow_class.alive_at_end, 0u);
+  const std::string text = rep::format_run(s);
+  EXPECT_NE(text.find("t = 500 .. 1390 (dissolved, lifetime 890)"), std::string::npos) << text;
+  EXPECT_NE(text.find("1 tracked cluster: 1 dissolved, 0 merged into another, 0 alive at the end"), std::string::npos)
+      << text;
+  const std::string json = rep::report_json(std::span(&s, 1), nullptr);
+  EXPECT_NE(json.find("\"dissolved\": true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"lifetime\": 890,"), std::string::npos) << json;
   // Two such runs: the ensemble's cluster survival has two dissolved episodes of 900.
   const std::vector<rep::RunSummary> two{s, s};
   const auto ens = rep::analyze_ensemble(two);
@@ -162,6 +195,13 @@ TEST(AnalyzeInput, ClusterThatFormsAndDissolvesIsReportedDissolved) {
   EXPECT_EQ(ens.cluster_times, (std::vector<double>{900.0, 900.0}));
   EXPECT_EQ(ens.cluster_observed, (std::vector<int>{1, 1}));
   EXPECT_DOUBLE_EQ(ens.cluster_median.median, 900.0);
+  // And from the tracker: two dissolved clusters of 890.
+  ASSERT_TRUE(ens.tracked_life.available) << ens.tracked_life.missing;
+  EXPECT_EQ(ens.tracked_times, (std::vector<double>{890.0, 890.0}));
+  EXPECT_EQ(ens.tracked_observed, (std::vector<int>{1, 1}));
+  EXPECT_DOUBLE_EQ(ens.tracked_median.median, 890.0);
+  const std::string etext = rep::format_ensemble(ens);
+  EXPECT_NE(etext.find("2 tracked clusters: 2 dissolved, 0 censored"), std::string::npos) << etext;
 }
 
 // A state still changing has no class yet: with mean E rising steadily the
