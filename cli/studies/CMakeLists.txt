@@ -22,7 +22,7 @@ add_library(granflow_studies STATIC
   phase_diagram.cpp
   scaling.cpp)
 add_library(granflow::studies ALIAS granflow_studies)
-target_link_libraries(granflow_studies PUBLIC granflow::sim granflow::analysis Threads::Threads)
+target_link_libraries(granflow_studies PUBLIC granflow::sim granflow::analysis granflow::report Threads::Threads)
 set(GRANFLOW_REFERENCE_FILE ${PROJECT_SOURCE_DIR}/datasets/reference/paper.ini)
 target_compile_definitions(granflow_studies PRIVATE
   GRANFLOW_REFERENCE_SOURCE="${GRANFLOW_REFERENCE_FILE}"

@@ -5,16 +5,16 @@
 #include <cstdio>
 
 #include "cli/studies/grid.hpp"
-#include "libanalysis/energy/series_stats.hpp"
-#include "libanalysis/flux/flux.hpp"
-#include "libanalysis/flux/flux_spectrum.hpp"
-#include "libanalysis/onset/onset.hpp"
+#include "libanalysis/report/analyze.hpp"
+#include "libanalysis/report/run_memory.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
 #include "libsim/run/run.hpp"
 #include "libsim/scene/scene.hpp"
 
 namespace granflow::studies {
+
+namespace report = analysis::report;
 
 ScalingOptions paper_scaling() {
   ScalingOptions o;
@@ -49,106 +49,81 @@ sim::Scene run_scene(const ScalingOptions& o, const Spec& sp, std::uint64_t seed
   return sim::parse_scene_text("", "the scaling study", sets);
 }
 
-// Measures the cluster in every snapshot after the transient as the run goes,
-// so no frame is kept.
-class ClusterSink final : public sim::RunSink {
- public:
-  ClusterSink(double L, double from, const analysis::ClusterOptions& o) : L_(L), from_(from), o_(o) {}
-  void snapshot(const sim::State& s, double t) override {
-    if (t < from_ - 1e-9) return;
-    time.push_back(t);
-    clusters.push_back(analysis::find_cluster(s.x, s.y, L_, o_));
-  }
-  void checkpoint() override {}
-  std::vector<double> time;
-  std::vector<analysis::Cluster> clusters;
+}  // namespace
 
- private:
-  double L_, from_;
-  analysis::ClusterOptions o_;
-};
+sim::Scene scaling_scene(const ScalingOptions& o, double L, double rho, std::uint64_t seed) {
+  return run_scene(o, Spec{L, rho, 0, static_cast<int>(std::lround(L / 1.002))}, seed);
+}
 
-Record analyse_run(const ScalingOptions& o, const sim::Scene& sc) {
+report::AnalyzeOptions scaling_analyze_options(const ScalingOptions& o) {
+  report::AnalyzeOptions ao;
+  ao.transient = o.transient;
+  ao.dt_flux = o.dt_flux;
+  ao.reference_length = o.reference_length;
+  ao.onset_window = o.onset_window;
+  ao.cluster = o.cluster;
+  return ao;
+}
+
+// One run, analysed by analyze_run itself (what `granflow analyze` does with
+// the run's file): "clustered" is the class verdict, and the onset, the
+// binned flux line, the cluster geometry and the plateaus are analyze's too,
+// so a study and analyze never disagree about a run.
+Record scaling_task(const ScalingOptions& o, const sim::Scene& sc) {
   sim::Run run(sc);
-  ClusterSink sink(sc.L(), o.transient, o.cluster);
+  report::FrameStore frames(o.transient);
   Record r;
-  std::string end;
+  std::string end, failure;
   try {
-    end = std::string(sim::to_string(run.run(&sink)));
+    end = std::string(sim::to_string(run.run(&frames)));
   } catch (const sim::RunFailure& e) {
     end = "failed";
-    r.set("failure", std::string(e.what()));
+    failure = e.what();
+    r.set("failure", failure);
   }
   const double t_end = run.time();
   r.set("end", end);
   r.set("n", static_cast<std::int64_t>(sc.n));
   r.set("t_end", t_end);
-  // Phi(t) from the crossings of L/2.
-  const auto& c = run.crossings();
-  std::vector<int> particle(c.particle.begin(), c.particle.end()), direction(c.direction.begin(), c.direction.end());
-  bool clustered = false;
-  double t_from = o.transient;
-  analysis::OnsetResult onset;
-  if (t_end > o.transient + 4 * o.onset_window) {
-    const analysis::FluxSeries flux = analysis::bin_flux({c.time, particle, direction}, 0.0, t_end, o.dt_flux);
-    analysis::OnsetOptions oo;
-    oo.reference_begin = o.transient;
-    oo.reference_end = o.transient + std::min(o.reference_length, 0.25 * (t_end - o.transient));
-    oo.window = o.onset_window;
-    onset = analysis::detect_onset(flux.net, flux.t0, flux.dt, oo);
-    if (!onset.censored) t_from = onset.t_onset;
-    const std::size_t bins = flux.size() - std::min(flux.size(), flux.first_bin_from(t_from));
-    if (bins >= 32) {
-      const analysis::FluxPeriodicity fp = analysis::flux_periodicity(flux, t_from, sc.L());
-      clustered = fp.report.periodic;
-      r.set("p_red", fp.report.p_red);
-      r.set("period", fp.period);
-      r.set("v_c", fp.speed);
-    }
-  } else {
-    onset.t_end = t_end;
-  }
-  // The cluster's geometry over the snapshots after t_from.
-  std::vector<analysis::Cluster> after;
-  for (std::size_t k = 0; k < sink.time.size(); ++k)
-    if (sink.time[k] >= t_from - 1e-9) after.push_back(sink.clusters[k]);
-  const analysis::ClusterSummary cs = analysis::summarise_clusters(after);
-  // Clustered: a flux line above red noise, or a cluster in most snapshots
-  // after a located onset (the rule of granflow analyze, written once).
-  const analysis::ClusteredVerdict verdict = analysis::clustered_verdict(clustered, !onset.censored, cs);
-  clustered = verdict.clustered();
-  r.set("periodic", verdict.flux_line);
-  r.set("geometric", verdict.geometric);
+  const report::RunInput in = report::memory_run_input(sc.name, sc, run, end, failure, std::move(frames));
+  const report::RunSummary s = report::analyze_run(in, scaling_analyze_options(o)).summary;
+  const report::ClusteringVerdict& cv = s.clustering;
+  const report::OnsetSummary& on = s.onset;
+  const bool clustered = cv.available && cv.clustered;
+  r.set("class", s.flow_class.available ? s.flow_class.verdict : std::string("undecided"));
+  r.set("periodic", cv.flux_line);
+  r.set("geometric", cv.geometric);
   r.set("clustered", clustered);
+  if (cv.available) {
+    r.set("p_red", cv.p_red);
+    r.set("period", cv.period);
+    r.set("v_c", cv.v_c);
+  }
   // Clustered but no onset after the reference window: the cluster was there
   // before it ended, so the uniform flow's lifetime is unknown (below
   // reference_end); such a run is left out of the survival curve, as
   // `granflow analyze` does.
-  r.set("clustered_early", clustered && onset.censored);
-  r.set("reference_end", t_end > o.transient + 4 * o.onset_window
-                             ? o.transient + std::min(o.reference_length, 0.25 * (t_end - o.transient))
-                             : NAN);
-  r.set("onset_censored", onset.censored);
-  r.set("t_onset", onset.t_onset);
-  const analysis::Lifetime life = analysis::uniform_flow_lifetime(onset, 0.0);
-  r.set("lifetime", onset.censored ? t_end : life.time);
-  r.set("lifetime_observed", onset.censored ? 0 : life.observed);
-  r.set("snapshots", cs.snapshots);
-  r.set("found", cs.found);
-  r.set("l", cs.mean_length);  // NaN when no snapshot had a cluster; used only for clustered runs
-  r.set("l_error", cs.length_error);
-  r.set("core_l", cs.mean_core_length);
-  r.set("h", cs.mean_height);
-  r.set("h_error", cs.height_error);
-  // mean E before and after the onset.
-  const auto& en = run.energy();
-  const double split = onset.censored ? t_end + 1.0 : onset.t_onset;
-  const auto before = analysis::window_stats(en.time, en.mean_E, o.transient, split);
-  const auto after_E = analysis::window_stats(en.time, en.mean_E, split, t_end + 1.0);
-  r.set("E_before", before.mean);
-  r.set("E_after", after_E.mean);
+  const bool onset_censored = !on.available || on.censored;
+  r.set("clustered_early", on.available && on.before_reference);
+  r.set("reference_end", on.available ? on.reference_end : NAN);
+  r.set("onset_censored", onset_censored);
+  r.set("t_onset", on.available ? on.t_onset : NAN);
+  r.set("lifetime", onset_censored ? t_end : on.t_onset);
+  r.set("lifetime_observed", onset_censored ? 0 : 1);
+  const report::ClusterGeometry& cg = s.cluster;
+  r.set("snapshots", static_cast<std::int64_t>(cg.snapshots));
+  r.set("found", static_cast<std::int64_t>(cg.found));
+  r.set("l", cg.length);  // NaN when no snapshot had a cluster; used only for clustered runs
+  r.set("l_error", cg.length_error);
+  r.set("core_l", cg.core_length);
+  r.set("h", cg.height);
+  r.set("h_error", cg.height_error);
+  r.set("E_before", s.energy.before.stats.mean);
+  r.set("E_after", s.energy.after.available ? s.energy.after.stats.mean : NAN);
   return r;
 }
+
+namespace {
 
 bool near(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
 
@@ -170,7 +145,7 @@ ScalingResult run_scaling(const ScalingOptions& in) {
         specs.push_back(sp);
         const std::string id = task_id(sp);
         tasks.push_back({id, sim::scene_text(run_scene(o, sp, task_seed(o.study.seed, id))) +
-                                 fmt("\n[scaling]\nresult_format = 2\ntransient = %.17g\ndt_flux = %.17g\nreference_length = %.17g\n"
+                                 fmt("\n[scaling]\nresult_format = 3\ntransient = %.17g\ndt_flux = %.17g\nreference_length = %.17g\n"
                                      "onset_window = %.17g\ncluster = %.17g %.17g %.17g %.17g %.17g %.17g\n",
                                      o.transient, o.dt_flux, o.reference_length, o.onset_window,
                                      o.cluster.density.bin_width, o.cluster.density.smoothing,
@@ -183,7 +158,7 @@ ScalingResult run_scaling(const ScalingOptions& in) {
   RunnerOptions ro = o.study.runner;
   ro.label = "scaling-study";
   res.ensemble = run_ensemble(
-      tasks, [&](std::size_t i) { return analyse_run(o, run_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id))); },
+      tasks, [&](std::size_t i) { return scaling_task(o, run_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id))); },
       ro);
   if (!res.ensemble.root) return res;
   for (std::size_t i = 0; i < specs.size(); ++i) {
@@ -196,6 +171,7 @@ ScalingResult run_scaling(const ScalingOptions& in) {
     x.end = rec.text("end");
     x.t_end = rec.real("t_end");
     x.clustered = rec.flag("clustered");
+    x.class_verdict = rec.text("class");
     x.periodic = rec.flag("periodic");
     x.geometric = rec.flag("geometric");
     x.clustered_early = rec.flag("clustered_early");
@@ -403,14 +379,14 @@ std::vector<Comparison> compare_scaling(const std::vector<ScalingPoint>& points,
 std::string scaling_table(const ScalingResult& r) {
   const auto& o = r.options;
   std::string out = fmt("Scaling: sin theta = %g, %d seeds per (L, rho), t_end = %g; onset from the flux variance (reference "
-                        "from t = %g); clustered when Phi(t) has a line above red noise (p_red <= 0.01: 'flux') or, after a located "
-                        "onset, a cluster is found in at least half the snapshots ('geom.')\n",
+                        "from t = %g); clustered when the class verdict of granflow analyze is 'cluster' (a dense body travelling with "
+                        "its disks; otherwise the class is shown); p_red, v_c: the old 10-unit flux line, not the verdict\n",
                         o.sin_theta, o.seeds, o.t_end, o.transient);
   Table runs({"L", "rho", "seed", "n", "end", "clustered", "p_red", "v_c", "t_onset", "l", "h", "found", "E before", "E after"});
   for (const auto& x : r.runs)
     runs.row({value_label(x.L), value_label(x.rho), std::to_string(x.seed_index), std::to_string(x.n),
               x.end.substr(0, x.end.find(':')),
-              x.clustered ? (x.periodic && x.geometric ? "flux+geom." : x.periodic ? "flux" : "geom.") : "no",
+              x.clustered ? std::string("yes") : "no (" + x.class_verdict + ")",
               num(x.p_red, 2), num(x.v_c, 3),
               x.clustered_early ? "early" : x.onset_censored ? "censored" : num(x.t_onset, 4),
               x.clustered ? num(x.l, 3) : "-", x.clustered ? num(x.h, 3) : "-",
@@ -470,6 +446,7 @@ Json scaling_json(const ScalingResult& r) {
     y["end"] = x.end;
     y["t_end"] = x.t_end;
     y["clustered"] = x.clustered;
+    y["class"] = x.class_verdict;
     y["periodic"] = x.periodic;
     y["geometric"] = x.geometric;
     y["clustered_early"] = x.clustered_early;

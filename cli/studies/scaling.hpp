@@ -15,6 +15,8 @@
 #include "libanalysis/fits/power_law.hpp"
 #include "libanalysis/lifetimes/exponential.hpp"
 #include "libanalysis/lifetimes/kaplan_meier.hpp"
+#include "libanalysis/report/analyze.hpp"
+#include "libsim/scene/scene.hpp"
 
 namespace granflow::studies {
 
@@ -44,9 +46,10 @@ struct ScalingRun {
   std::int64_t n = 0;
   std::string end;
   double t_end = 0;
-  bool clustered = false;        // periodic || geometric
-  bool periodic = false;         // the flux has a line above red noise (p_red <= 0.01)
-  bool geometric = false;        // onset located and a cluster in >= half the snapshots after it
+  bool clustered = false;        // the class verdict is "cluster" (granflow analyze's rule)
+  std::string class_verdict;     // cluster | density wave | lapping | noise | transient | undecided
+  bool periodic = false;         // old detector, not the verdict: the flux has a line above red noise (p_red <= 0.01)
+  bool geometric = false;        // old detector, not the verdict: onset located and a cluster in >= half the snapshots after it
   bool clustered_early = false;  // clustered before the onset reference window ended: lifetime unknown
   double reference_end = NAN;
   double p_red = NAN, period = NAN, v_c = NAN;
@@ -90,6 +93,14 @@ struct ScalingResult {
 };
 
 ScalingResult run_scaling(const ScalingOptions& options);
+// The options analyze_run gets for one of the study's runs (its transient,
+// flux bins, onset windows and cluster options).
+analysis::report::AnalyzeOptions scaling_analyze_options(const ScalingOptions& options);
+// One run of the study and its record (what `granflow analyze` with
+// scaling_analyze_options says about the same run's file).
+Record scaling_task(const ScalingOptions& options, const sim::Scene& scene);
+// The scene of the study's run at (L, rho) with this seed (L = 1.002 n_s).
+sim::Scene scaling_scene(const ScalingOptions& options, double L, double rho, std::uint64_t seed);
 std::vector<ScalingPoint> scaling_points(const std::vector<ScalingRun>& runs, double confidence);
 std::vector<ScalingFit> scaling_fits(const std::vector<ScalingPoint>& points, double confidence);
 std::vector<Comparison> compare_scaling(const std::vector<ScalingPoint>& points, const std::vector<ScalingFit>& fits,

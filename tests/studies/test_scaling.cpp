@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include "cli/studies/scaling.hpp"
+#include "libanalysis/report/read_run.hpp"
+#include "libsim/scene/scene.hpp"
+#include "shell.hpp"
 
 using namespace granflow::studies;
 
@@ -86,4 +89,38 @@ TEST(ScalingStudy, ComparisonFlagsResultsThatDisagree) {
       EXPECT_EQ(c.verdict, Verdict::disagree) << c.id << ": " << c.measured;
     }
   }
+}
+
+// The study and `granflow analyze` judge a run the same way: the study's
+// record of a run in memory against analyze_run on the file `granflow run`
+// writes for the same scene (same bits: the engine is deterministic).
+TEST(ScalingStudy, ARunIsJudgedAsGranflowAnalyzeJudgesItsFile) {
+  namespace report = granflow::analysis::report;
+  ScalingOptions o;
+  o.t_end = 1000.0;
+  o.transient = 200.0;
+  o.snapshot_every = 1.0;
+  const granflow::sim::Scene sc = scaling_scene(o, 20.04, 1.0, 7);
+  const Record rec = scaling_task(o, sc);
+  const std::string dir = granflow::test::temp_dir("scaling-agree");
+  {
+    std::ofstream f(dir + "/scene.ini");
+    f << granflow::sim::scene_text(sc);
+  }
+  const auto r = granflow::test::shell(granflow::test::kGranflow + " run " + dir + "/scene.ini -q -o " + dir + "/run.h5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const report::RunSummary s = report::analyze_run(report::read_run(dir + "/run.h5"), scaling_analyze_options(o)).summary;
+  ASSERT_TRUE(s.flow_class.available) << s.flow_class.missing;
+  EXPECT_EQ(rec.text("class"), s.flow_class.verdict);
+  EXPECT_EQ(rec.flag("clustered"), s.clustering.available && s.clustering.clustered);
+  EXPECT_EQ(rec.flag("periodic"), s.clustering.flux_line);
+  EXPECT_EQ(rec.flag("geometric"), s.clustering.geometric);
+  EXPECT_EQ(rec.real("p_red"), s.clustering.p_red);
+  EXPECT_EQ(rec.flag("onset_censored"), s.onset.censored);
+  EXPECT_EQ(rec.integer("found"), static_cast<std::int64_t>(s.cluster.found));
+  EXPECT_EQ(rec.integer("snapshots"), static_cast<std::int64_t>(s.cluster.snapshots));
+  EXPECT_EQ(rec.real("E_before"), s.energy.before.stats.mean);
+  std::printf("[ measured ] scaling-study run L = 20.04, rho = 1, t = 1000: class %s, p_red %g (analyze: %s, %g)\n",
+              rec.text("class").c_str(), rec.real("p_red"), s.flow_class.verdict.c_str(), s.clustering.p_red);
+  std::system(("rm -rf " + dir).c_str());
 }
