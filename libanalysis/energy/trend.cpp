@@ -99,6 +99,21 @@ TrendResult trend_test(std::span<const double> t, std::span<const double> x, con
   const double scale = std::fabs(r.mean) + gsl_stats_sd(x.data(), 1, r.n);
   const bool exact = gsl_stats_sd(res.data(), 1, r.n) <= 1e-12 * scale;
   r.tau_int = exact ? 1.0 : std::max(1.0, integrated_autocorrelation_time(res).tau);
+  if (!exact && o.ar1_floor) {
+    // Sokal's windowed sum of a few noisy lags comes out low in a short
+    // record, blocks sized by it are correlated and the test turns liberal
+    // (AR(1) phi 0.7, 30 samples: 13% false trends at 5%). The AR(1) time
+    // (1 + phi) / (1 - phi) from the lag-1 autocorrelation, corrected for
+    // its small-sample bias, is a floor: phi + (1 + 3 phi) / n (Kendall) for
+    // the mean removed, and 2 / n more for the slope and bend of the
+    // quadratic taken out first.
+    const double r1 = gsl_stats_lag1_autocorrelation(res.data(), 1, r.n);
+    const double nn = static_cast<double>(r.n);
+    const double phi = std::clamp(r1 + (1.0 + 3.0 * r1) / nn + o.ar1_bias_extra / nn, 0.0, 0.995);
+    r.tau_ar1 = (1.0 + phi) / (1.0 - phi);
+    r.tau_int = std::max(r.tau_int, r.tau_ar1);
+    r.phi = phi;
+  }
   double c0, c1, cov00, cov01, cov11, ss;
   r.block_length = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(o.block_taus * r.tau_int)));
   r.blocks = r.n / r.block_length;
@@ -124,6 +139,16 @@ TrendResult trend_test(std::span<const double> t, std::span<const double> x, con
   gsl_fit_linear(bt.data(), 1, bx.data(), 1, r.blocks, &c0, &c1, &cov00, &cov01, &cov11, &ss);
   r.slope = c1;
   r.slope_error = std::sqrt(cov11);
+  if (o.ar1_floor && r.phi > 0.0) {
+    // Blocks of 4 tau are not independent: for AR(1) the means of adjacent
+    // blocks of m samples correlate by rho_B = phi (1 - phi^m)^2 / (m (1 -
+    // phi^2) - 2 phi (1 - phi^m)) (~1/12 at m = 3 tau), which widens the
+    // slope's variance by (1 + rho_B) / (1 - rho_B).
+    const double m = static_cast<double>(r.block_length), pm = std::pow(r.phi, m);
+    const double den = m * (1.0 - r.phi * r.phi) - 2.0 * r.phi * (1.0 - pm);
+    r.block_correlation = den > 0.0 ? std::clamp(r.phi * (1.0 - pm) * (1.0 - pm) / den, 0.0, 0.9) : 0.0;
+    r.slope_error *= std::sqrt((1.0 + r.block_correlation) / (1.0 - r.block_correlation));
+  }
   r.dof = static_cast<double>(r.blocks - 2);
   const double span = r.t_end - r.t_begin;
   r.change = r.slope * span;

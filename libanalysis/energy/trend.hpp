@@ -21,9 +21,12 @@ enum class Trend {
 struct TrendOptions {
   double alpha = 0.01;  ///< two-sided level of the slope test (and the equivalence bound)
   /// Block length in units of the integrated autocorrelation time of the
-  /// detrended series: block means that far apart are nearly independent
-  /// (lag-1 correlation about tau / (4 m) for AR(1)).
-  double block_taus = 4.0;
+  /// detrended series. Adjacent block means still correlate (AR(1): about
+  /// tau / (4 m), 1/12 at m = 3 tau); with ar1_floor that correlation widens
+  /// the slope error, so 3 tau keeps the false-trend rate at alpha on short
+  /// records (measured: 4 was conservative there, 2 liberal at alpha 0.01;
+  /// libanalysis/README.md section 7).
+  double block_taus = 3.0;
   std::size_t min_blocks = 6;  ///< fewer blocks fit in the record: undecided (too short)
   /// More data makes blocks longer rather than more numerous: short blocks
   /// sized by an underestimated tau are correlated and make the test liberal.
@@ -32,6 +35,12 @@ struct TrendOptions {
   /// bounded at 1 - alpha by tolerance |mean|. 0.2 is for a plateau value
   /// (analyze's "plateau X +- e"); class_trend_options() relaxes it for a class.
   double tolerance = 0.2;
+  /// Floor tau_int at the AR(1) time from the bias-corrected lag-1
+  /// autocorrelation of the detrended series, and widen the slope error by
+  /// the AR(1) correlation of adjacent block means (short records: without
+  /// both, AR(1) phi 0.9 over 30 samples gave 26% false trends at 5%).
+  bool ar1_floor = true;
+  double ar1_bias_extra = 2.0;  ///< the quadratic detrend's share of the lag-1 bias, x 1 / n
 };
 
 /// For a class (uniform / steady against accelerating), not a plateau value:
@@ -52,7 +61,10 @@ struct TrendResult {
   std::size_t n = 0;             ///< samples
   double t_begin = nan, t_end = nan;
   double mean = nan;
-  double tau_int = nan;          ///< of the detrended series, in samples
+  double tau_int = nan;          ///< of the detrended series, in samples (the larger of Sokal's and tau_ar1)
+  double tau_ar1 = nan;          ///< (1 + phi) / (1 - phi) from the bias-corrected lag-1 autocorrelation
+  double phi = nan;              ///< that autocorrelation (clipped to [0, 0.995])
+  double block_correlation = 0.0;  ///< AR(1) lag-1 correlation of adjacent block means; widens slope_error
   std::size_t blocks = 0, block_length = 0;  ///< samples per block (the first n - blocks * length dropped)
   double slope = nan, slope_error = nan;     ///< per unit t, from the block means
   double dof = nan, t_statistic = nan, p_value = nan;

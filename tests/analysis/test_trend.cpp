@@ -104,8 +104,10 @@ TEST(Trend, NoiselessRampHasItsSlope) {
 }
 
 // fig4-like: E relaxing as 8.5 - 4 exp(-t / 100) from t = 75 to 300 with
-// correlated scatter: never a plateau; rising in most series (measured 71
-// of 100), the rest too short for their correlation time (undecided).
+// correlated scatter: never a plateau; rising in about half the series
+// (measured 55 of 100; 71 before the short-record correction, when the test
+// was liberal at this length), the rest too short for their correlation
+// time (undecided).
 TEST(Trend, SaturatingTransientIsRising) {
   unsigned rising = 0, stationary = 0;
   for (std::uint64_t s = 0; s < 100; ++s) {
@@ -118,7 +120,38 @@ TEST(Trend, SaturatingTransientIsRising) {
     stationary += v == ga::Trend::stationary;
   }
   EXPECT_EQ(stationary, 0u);
-  EXPECT_GE(rising, 60u);
+  EXPECT_GE(rising, 40u);
+}
+
+// Short records (20 to 100 samples) of stationary AR(1): Sokal's tau comes
+// out low there and the blocks it sizes are correlated; before the AR(1)
+// floor and the block-correlation widening, phi 0.7 over 30 samples gave
+// 13% false trends and phi 0.9 26% at nominal 5%. Now at most alpha: the
+// count stays under the binomial band's top (shorter or redder records are
+// mostly undecided, which is no false alarm).
+TEST(Trend, FalseTrendRateOnShortRedRecordsIsAtMostNominal) {
+  ga::TrendOptions o;
+  o.alpha = 0.05;
+  const unsigned N = 1000;
+  const auto b = ga::test::binomial_band(0.05, N);
+  struct Case {
+    double phi;
+    std::size_t n;
+  };
+  std::uint64_t base = 70;
+  for (const Case c : {Case{0.0, 20}, Case{0.5, 30}, Case{0.7, 30}, Case{0.9, 30}, Case{0.5, 50}, Case{0.7, 50},
+                       Case{0.3, 100}, Case{0.7, 100}, Case{0.9, 100}}) {
+    const Counts k = classify(c.phi, c.n, 0.0, N, ++base, o);
+    std::printf("[measured] short AR(1) phi %.1f, %zu samples, alpha 0.05: %u of %u trending, %u undecided\n", c.phi,
+                c.n, k.rising + k.falling, N, k.undecided);
+    EXPECT_LE(k.rising + k.falling, b.hi) << "phi " << c.phi << ", " << c.n << " samples";
+  }
+  // Power: a ramp of 2 sd over 100 samples of phi 0.5 (about 33 independent
+  // samples) is found rising in most (measured 1601 of 2000 in the
+  // calibration, 80 %).
+  const Counts ramp = classify(0.5, 100, 2.0, N, 90, o);
+  std::printf("[measured] ramp 2 sd, phi 0.5, 100 samples: %u of %u rising\n", ramp.rising, N);
+  EXPECT_GE(ramp.rising, 700u);
 }
 
 TEST(Trend, TooShortIsUndecidedWithReason) {
