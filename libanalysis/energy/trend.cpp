@@ -116,11 +116,11 @@ TrendResult trend_test(std::span<const double> t, std::span<const double> x, con
   }
   double c0, c1, cov00, cov01, cov11, ss;
   r.block_length = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(o.block_taus * r.tau_int)));
-  r.blocks = r.n / r.block_length;
-  if (r.blocks > o.max_blocks) {
-    r.blocks = o.max_blocks;
-    r.block_length = r.n / r.blocks;
-  }
+  r.blocks = std::min(r.n / r.block_length, o.max_blocks);
+  // The blocks share the whole record (at least block_taus tau each): a
+  // remainder of up to a block dropped at the start shortened the span the
+  // slope is measured over, and a rising series loses its lowest part.
+  if (r.blocks > 0) r.block_length = r.n / r.blocks;
   if (r.blocks < o.min_blocks) {
     r.why = "too short for its correlation time: " + std::to_string(r.n) + " samples, tau_int = " + g4(r.tau_int) +
             ", " + std::to_string(r.blocks) + " blocks of " + std::to_string(r.block_length) + " (need " +

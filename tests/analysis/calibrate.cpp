@@ -41,6 +41,39 @@ int main() {
     std::printf("  phi %.3f n %4d rise %.0f sd, alpha %.2f: trend %4d, stationary %4d, undecided %4d of %d\n", c.phi, c.n,
                 c.rise, c.alpha, trending, stationary, undecided, N);
   }
+  // Short records, 20 to 100 samples: the test now (AR(1) floor on tau,
+  // block correlation, blocks of 3 tau) against the test before (Sokal's tau
+  // alone, blocks of 4 tau), on the same series.
+  std::printf("Trend test on short records, now / before (ar1_floor off, block_taus 4), 4000 series each:\n");
+  for (const Case c : {Case{0.0, 20, 0, 0.05}, Case{0.0, 30, 0, 0.05}, Case{0.5, 30, 0, 0.05}, Case{0.7, 30, 0, 0.05},
+                       Case{0.9, 30, 0, 0.05}, Case{0.5, 50, 0, 0.05}, Case{0.7, 50, 0, 0.05}, Case{0.9, 50, 0, 0.05},
+                       Case{0.5, 100, 0, 0.05}, Case{0.7, 100, 0, 0.05}, Case{0.9, 100, 0, 0.05}, Case{0.5, 30, 0, 0.01},
+                       Case{0.7, 30, 0, 0.01}, Case{0.9, 30, 0, 0.01}, Case{0.7, 50, 0, 0.01}, Case{0.9, 50, 0, 0.01},
+                       Case{0.9, 100, 0, 0.01}, Case{0.0, 50, 2, 0.05}, Case{0.5, 50, 2, 0.05}, Case{0.5, 100, 2, 0.05},
+                       Case{0.5, 100, 1, 0.05}, Case{0.7, 100, 2, 0.05}}) {
+    std::vector<double> t(static_cast<std::size_t>(c.n));
+    for (int i = 0; i < c.n; ++i) t[static_cast<std::size_t>(i)] = i;
+    int now_trend = 0, now_undecided = 0, before_trend = 0, before_undecided = 0;
+    const int N = 4000;
+    for (int i = 0; i < N; ++i) {
+      ga::Rng rng(ga::derive_seed(4242, static_cast<std::uint64_t>(i)));
+      auto x = ga::test::ar1_series(rng, t.size(), c.phi, 1.0, 10.0);
+      for (std::size_t k = 0; k < x.size(); ++k) x[k] += c.rise * t[k] / t.back();
+      ga::TrendOptions now, before;
+      now.alpha = before.alpha = c.alpha;
+      before.ar1_floor = false;
+      before.block_taus = 4.0;
+      const auto a = ga::trend_test(t, x, now), b = ga::trend_test(t, x, before);
+      // A false trend on stationary series; with a ramp, power counts "rising".
+      auto hit = [&](ga::Trend v) { return c.rise > 0 ? v == ga::Trend::rising : v == ga::Trend::rising || v == ga::Trend::falling; };
+      now_trend += hit(a.verdict);
+      before_trend += hit(b.verdict);
+      now_undecided += a.verdict == ga::Trend::undecided;
+      before_undecided += b.verdict == ga::Trend::undecided;
+    }
+    std::printf("  phi %.1f n %3d rise %.0f sd, alpha %.2f: %s %4d / %4d of %d, undecided %4d / %4d\n", c.phi, c.n, c.rise,
+                c.alpha, c.rise > 0 ? "rising" : "trend", now_trend, before_trend, N, now_undecided, before_undecided);
+  }
   std::printf("Onset test (defaults), 500 bins of 10, reference 300..1000, 1000 series each:\n");
   for (const double corr : {0.0, 4.0, 40.0}) {
     const double phi = corr > 0 ? std::exp(-1.0 / corr) : 0.0;

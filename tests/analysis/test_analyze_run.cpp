@@ -313,7 +313,7 @@ TEST_F(AnalyzeRun, SummaryAgreesWithRunDataFieldByField) {
   EXPECT_NE(s.flow_class.verdict, "cluster");
   // The disks' mean velocity is the net crossings per disk and time, times L.
   EXPECT_NEAR(s.flow_class.mean_velocity,
-              (static_cast<double>(x.down) - static_cast<double>(x.up)) * d.L / (static_cast<double>(d.n) * (x.bins * 10.0)),
+              (static_cast<double>(x.down) - static_cast<double>(x.up)) * d.L / (static_cast<double>(d.n) * (static_cast<double>(x.bins) * 10.0)),
               0.02 * s.flow_class.mean_velocity);
   EXPECT_DOUBLE_EQ(s.clustering.v_c, d.L / s.clustering.period);
   ASSERT_TRUE(s.onset.available) << s.onset.missing;
