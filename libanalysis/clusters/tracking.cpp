@@ -134,10 +134,11 @@ double particles(const std::vector<Piece>& g) {
   return s;
 }
 
-// Does any piece of g overlap the predicted outline?
-bool reaches(const std::vector<Piece>& g, const Prediction& p) {
+// Does any piece of g overlap the predicted outline? (Periodic distance:
+// the pieces sit on another track's branch of the unwrapped line.)
+bool reaches(const std::vector<Piece>& g, const Prediction& p, double L) {
   for (const Piece& q : g)
-    if (q.hi >= p.x - p.reach && q.lo <= p.x + p.reach) return true;
+    if (std::fabs(std::remainder(0.5 * (q.lo + q.hi) - p.x, L)) <= p.reach + 0.5 * (q.hi - q.lo)) return true;
   return false;
 }
 
@@ -233,7 +234,7 @@ ClusterTracks track_clusters(std::span<const double> t, std::span<const std::vec
         const std::size_t a = ts[i];
         std::size_t best = groups.size();
         for (std::size_t g = 0; g < groups.size(); ++g) {
-          if (taken[g] || (i > 0 && !reaches(groups[g], pred[a]))) continue;
+          if (taken[g] || (i > 0 && !reaches(groups[g], pred[a], L))) continue;
           if (best == groups.size() || particles(groups[g]) > particles(groups[best])) best = g;
         }
         if (best == groups.size()) {
