@@ -58,6 +58,9 @@ struct TrackedCluster {
   bool alive_at_end = false;        ///< seen in the last frame: not dissolved (death censored)
   bool merged = false;              ///< ended by joining another track's body (not dissolved)
   std::vector<double> time, centre; ///< centre unwrapped along the track
+  /// Means over the frames seen: the extent of its outline (all pieces, at
+  /// the lower level of find_bodies: wider than find_cluster's l) and the
+  /// disks inside.
   double mean_length = nan, mean_particles = nan;
   std::size_t frames_in_pieces = 0; ///< frames where its body was seen as more than one run
   double laps = nan;                ///< unwrapped displacement / L
