@@ -28,7 +28,8 @@ int cmd_run(const std::vector<std::string>& args) {
   std::string scene_path, out;
   std::vector<std::string> sets;
   opts.add_options()("help,h", "this help")("set", po::value(&sets)->composing(), "override a scene key: section.key=value (repeatable)")(
-      "output,o", po::value(&out), "run file to write (HDF5)")("force", "replace an existing run file; also run a dt beyond the integrator's stability bound")(
+      "output,o", po::value(&out), "run file to write (HDF5)")("force", "replace an existing run file (only that)")(
+      "allow-unstable-dt", "run a scene.dt beyond the integrator's stability bound (with a warning)")(
       "quiet,q", "no progress output")("resume", po::value<std::string>(),
                                         "continue the killed run RUN.h5 from its last checkpoint (no scene, no --set)");
   po::options_description hidden;
@@ -72,8 +73,9 @@ int cmd_run(const std::vector<std::string>& args) {
   } else {
     throw sim::InputError("nothing to resume: neither '" + out + "' nor '" + partial + "' exists");
   }
-  const sim::DtCheck dt_check = sim::check_dt(scene);  // --force also runs a dt beyond the stability bound
-  if (dt_check.verdict == sim::DtVerdict::unstable && !vm.count("force") && !resume)
+  // Overwriting and running past the stability bound are separate choices, each its own flag.
+  const sim::DtCheck dt_check = sim::check_dt(scene);
+  if (dt_check.verdict == sim::DtVerdict::unstable && !vm.count("allow-unstable-dt") && !resume)
     throw sim::InputError(dt_check.refusal());
   if (dt_check.verdict != sim::DtVerdict::ok && !resume)
     std::fprintf(stderr, "granflow run: warning: %s\n", dt_check.warning().c_str());

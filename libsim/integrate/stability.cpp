@@ -245,7 +245,7 @@ DtCheck check_dt(const Scene& scene) {
 std::string DtCheck::warning() const {
   std::string w = "scene.dt = " + format_number(dt) + " is above t_c/20 = " + g4(t_c / 20.0) + " (t_c = " + g4(t_c) +
                   ", the contact time of a " + stiffest + "): a collision spans fewer than 20 steps";
-  if (verdict == DtVerdict::unstable) w += "; it also exceeds the stability bound " + g4(dt_max) + " of " + integrator + ": running anyway (--force)";
+  if (verdict == DtVerdict::unstable) w += "; it also exceeds the stability bound " + g4(dt_max) + " of " + integrator + ": running anyway (--allow-unstable-dt)";
   return w;
 }
 
@@ -253,7 +253,7 @@ std::string DtCheck::refusal() const {
   const std::string why = limit_is_collision ? ": beyond it a collision gains energy at some touch phase" : "";
   return "scene.dt = " + format_number(dt) + " exceeds the stability bound dt_max = " + g4(dt_max) + " of integrator " +
          integrator + " (" + limiting_mode + " mode, omega0 dt_max = " + g4(omega0_dt_max) + why +
-         "); lower scene.dt or pass --force to run anyway";
+         "); lower scene.dt or pass --allow-unstable-dt to run anyway";
 }
 
 }  // namespace granflow::sim

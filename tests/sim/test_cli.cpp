@@ -102,7 +102,7 @@ TEST(Cli, AnExistingResultIsNeverOverwrittenWithoutForce) {
 TEST(Cli, ARunThatGoesBadStopsWithExit1AndLeavesAReadableFile) {
   // dt far above the contact's stability limit: the first hard contact explodes.
   const std::string dir = test::temp_dir("clibad");
-  const auto r = test::granflow("run --set scene.dt=0.02 --set scene.t_end=50 -q --force -o " + dir + "/bad.h5");
+  const auto r = test::granflow("run --set scene.dt=0.02 --set scene.t_end=50 -q --allow-unstable-dt -o " + dir + "/bad.h5");
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("granflow run: the run went bad:"), std::string::npos) << r.output;
   const sim::RunData d = sim::read_run_file(dir + "/bad.h5");

@@ -231,7 +231,7 @@ TEST(DtCheck, VerdictsAndExactMessages) {
   EXPECT_EQ(bad.verdict, sim::DtVerdict::unstable);
   EXPECT_EQ(bad.refusal(),
             "scene.dt = 0.005 exceeds the stability bound dt_max = 0.002665 of integrator gear3 (free pair, "
-            "tangential mode, omega0 dt_max = 0.8429); lower scene.dt or pass --force to run anyway");
+            "tangential mode, omega0 dt_max = 0.8429); lower scene.dt or pass --allow-unstable-dt to run anyway");
 
   // One disk: only the base, m_eff = 1; without friction only the normal mode.
   const sim::DtCheck single = check({"scene.n=1", "effects.friction=off", "scene.dt=0.004", "model.integrator=verlet"});
@@ -254,7 +254,7 @@ TEST(DtCheck, VerletIsLimitedByItsCollisionBound) {
   EXPECT_EQ(v.refusal(),
             "scene.dt = 0.005 exceeds the stability bound dt_max = 0.00416 of integrator verlet (free pair, normal "
             "mode, omega0 dt_max = 1.315: beyond it a collision gains energy at some touch phase); lower scene.dt or "
-            "pass --force to run anyway");
+            "pass --allow-unstable-dt to run anyway");
   // An elastic law has no collision bound (e_n ~ 1 at any dt): the linear one, 2 for leapfrog.
   const sim::DtCheck elastic = sim::check_dt(test::scene({"model.integrator=verlet", "model.eta_n=0", "model.eta_t=0"}));
   EXPECT_FALSE(elastic.limit_is_collision);
@@ -281,13 +281,21 @@ TEST(DtCheck, GranflowRunWarnsRefusesAndForces) {
   EXPECT_EQ(refused.code, 2);
   EXPECT_NE(refused.output.find("granflow run: error: scene.dt = 0.005 exceeds the stability bound dt_max = 0.002665 "
                                 "of integrator gear3 (free pair, tangential mode, omega0 dt_max = 0.8429); lower "
-                                "scene.dt or pass --force to run anyway"),
+                                "scene.dt or pass --allow-unstable-dt to run anyway"),
             std::string::npos)
       << refused.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/r.h5"));
 
-  const auto forced = test::granflow("run --set scene.dt=0.005 --set scene.t_end=0.1 -q --force -o " + dir + "/r.h5");
-  EXPECT_NE(forced.output.find("it also exceeds the stability bound 0.002665 of gear3: running anyway (--force)"),
+  // --force only overwrites: it does not let an unstable dt through.
+  const auto only_forced = test::granflow("run --set scene.dt=0.005 --set scene.t_end=0.1 -q --force -o " + dir + "/r.h5");
+  EXPECT_EQ(only_forced.code, 2) << only_forced.output;
+  EXPECT_NE(only_forced.output.find("lower scene.dt or pass --allow-unstable-dt to run anyway"), std::string::npos)
+      << only_forced.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/r.h5"));
+
+  const auto forced =
+      test::granflow("run --set scene.dt=0.005 --set scene.t_end=0.1 -q --allow-unstable-dt -o " + dir + "/r.h5");
+  EXPECT_NE(forced.output.find("it also exceeds the stability bound 0.002665 of gear3: running anyway (--allow-unstable-dt)"),
             std::string::npos)
       << forced.output;
   EXPECT_NE(forced.code, 2) << forced.output;
