@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
+#include "cli/run_notes.hpp"
 #include "cli/safe_read.hpp"
 #ifdef GRANFLOW_WITH_ANALYZE
 #include "libanalysis/report/read_run.hpp"
@@ -17,7 +18,10 @@ namespace po = boost::program_options;
 namespace granflow::cli {
 
 int cmd_energy(const std::vector<std::string>& args) {
-  po::options_description opts("granflow energy RUN.h5 [RUN.h5 ...] [options]\n\nOptions");
+  po::options_description opts(
+      "granflow energy RUN.h5 [RUN.h5 ...] [options]\n\n"
+      "A failed or incomplete run (killed, or still running) is marked: a '# WARNING' line, its column's\n"
+      "status FAILED or INCOMPLETE, a note on stderr, and exit 3 once the table is printed.\n\nOptions");
   std::vector<std::string> runs;
   std::string at = "1,10,100,1000,10000";
   opts.add_options()("help,h", "this help")("at", po::value(&at), "comma-separated times (default 1,10,100,1000,10000)");
@@ -50,7 +54,11 @@ int cmd_energy(const std::vector<std::string>& args) {
   for (const auto& r : runs) data.push_back(read_run_file_safely(r));
   // A failed or unfinished run is shown, never silently tabulated as a good one.
   std::vector<std::string> warnings;
+  bool any_bad = false;
   for (const auto& d : data) {
+    const bool good = d.completed || d.end.rfind("stopped", 0) == 0;
+    any_bad = any_bad || !good;
+    if (!good) note_run_state(stderr, "energy", d.path, d.end);
 #ifdef GRANFLOW_WITH_ANALYZE
     analysis::report::check_run_geometry(d);
     for (const std::string& f : analysis::report::run_flags(d)) warnings.push_back(d.path + ": " + f);
@@ -70,6 +78,12 @@ int cmd_energy(const std::vector<std::string>& args) {
   std::printf("\n%10s", "");
   for (const auto& d : data) std::printf("  %8s %5.3f", "rho", static_cast<double>(d.n) / d.L);
   std::printf("\n");
+  if (any_bad) {  // the mark sits in the table itself, so a copied column keeps it
+    std::printf("%10s", "status");
+    for (const auto& d : data)
+      std::printf("  %14s", d.completed || d.end.rfind("stopped", 0) == 0 ? "ok" : d.end == "failed" ? "FAILED" : "INCOMPLETE");
+    std::printf("\n");
+  }
   for (double t : times) {
     std::printf("%10g", t);
     for (const auto& d : data) {
@@ -83,7 +97,7 @@ int cmd_energy(const std::vector<std::string>& args) {
     }
     std::printf("\n");
   }
-  return 0;
+  return any_bad ? 3 : 0;
 }
 
 }  // namespace granflow::cli

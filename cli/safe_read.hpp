@@ -11,9 +11,10 @@
 namespace granflow::cli {
 
 sim::RunData read_run_file_safely(const std::string& path);
-sim::CheckpointInfo read_checkpoint_info_safely(const std::string& path);
+// `group`: as sim::read_checkpoint_info (empty: the checkpoint file itself).
+sim::CheckpointInfo read_checkpoint_info_safely(const std::string& path, const std::string& group = {});
 // The killed run's snapshot frames that --resume copies (sim::read_snapshot_frames).
 void check_resume_frames_safely(const std::string& partial, const sim::Scene& scene, std::int64_t frames);
-void restore_checkpoint_safely(const std::string& path, sim::Run& run);
+void restore_checkpoint_safely(const std::string& path, sim::Run& run, const std::string& group = {});
 
 }  // namespace granflow::cli

@@ -23,6 +23,8 @@ add_library(granflow_sim
   io/frames.cpp
   io/run_file.cpp
   io/checkpoint.cpp
+  io/continuation.cpp
+  io/initial_from.cpp
   io/probe.cpp)
 add_library(granflow::sim ALIAS granflow_sim)
 set_target_properties(granflow_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME granflow_sim)

@@ -458,6 +458,20 @@ RunReport analyze_run(const RunInput& in, const AnalyzeOptions& o) {
     if (cv.available) cv.clustered = false;
     if (on.available) on.before_reference = false;
   }
+  // A failed run (NaN, an overlap beyond d/2) ended on the numerics, not on
+  // the physics: its growth or its clusters say nothing about the flow, so it
+  // gets no flow state and no class (its series are still reported).
+  if (in.end == "failed") {
+    const std::string why = "the run failed" + (in.failure.empty() ? std::string() : ": " + in.failure);
+    if (f.available) {
+      f.state = "failed";
+      f.why = why + " (no flow state from a failed run)";
+    }
+    fc.available = false;
+    fc.verdict.clear();
+    fc.missing = "no flow class from a failed run (" + why + ")";
+    if (cv.available) cv.clustered = false;
+  }
   return rep;
 }
 

@@ -131,13 +131,10 @@ std::uint64_t most_values(const std::string& name, const Scene& sc) {
   return ~std::uint64_t{0};  // crossings: bounded by the file's size alone (dims_of)
 }
 
-}  // namespace
-
-void write_checkpoint(const std::string& path, Run& run, std::int64_t frames) {
-  static int checkpoints_written = 0;
-  const std::string tmp = path + ".tmp";
+// Every array and attribute of a checkpoint into `f` (a file's root, or the
+// run file's final_state/engine group). kill: the fault injection's moment.
+void write_engine(hid_t f, Run& run, std::int64_t frames, bool kill) {
   {
-    h5::Handle f = h5::create_file(tmp);
     h5::write_attr(f, "format_version", std::int64_t{kRunFileFormat});
     h5::write_attr(f, "granflow_version", std::string(kVersion));
     h5::write_attr(f, "scene_text", scene_text(run.scene()));
@@ -149,7 +146,6 @@ void write_checkpoint(const std::string& path, Run& run, std::int64_t frames) {
       h5::write_attr(f, stats_name(k) + ".max_overlap", terms[k]->stats().max_overlap);
       h5::write_attr(f, stats_name(k) + ".counter", terms[k]->counter());
     }
-    const bool kill = kill_now(checkpoints_written);
     const auto arrays = run.checkpoint_arrays();
     for (std::size_t a = 0; a < arrays.size(); ++a) {
       if (kill && a == arrays.size() / 2) {
@@ -172,13 +168,39 @@ void write_checkpoint(const std::string& path, Run& run, std::int64_t frames) {
     }
     h5::write_attr(f, "complete", std::int64_t{1});  // last: a checkpoint without it is not one
   }
+}
+
+// The checkpoint in `path` itself, or in its group `group` (non-empty).
+h5::Handle open_engine(const h5::Handle& file, const std::string& path, const std::string& group) {
+  if (group.empty()) return h5::open_group(file, "/");
+  if (!h5::exists(file, group))
+    throw InputError("'" + path + "' holds no " + group +
+                     " (written by a granflow before run-file format 1.2, or not finished): it cannot be continued");
+  return h5::open_group(file, group);
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, Run& run, std::int64_t frames) {
+  static int checkpoints_written = 0;
+  const std::string tmp = path + ".tmp";
+  {
+    h5::Handle f = h5::create_file(tmp);
+    write_engine(f, run, frames, kill_now(checkpoints_written));
+  }
   fsync_path(tmp);
   fs::rename(tmp, path);  // atomic: the old checkpoint stays whole until this instant
   fsync_path(fs::path(path).parent_path().empty() ? std::string(".") : fs::path(path).parent_path().string());
 }
 
-CheckpointInfo read_checkpoint_info(const std::string& path) {
-  h5::Handle f = h5::open_file(path);
+void write_engine_group(hid_t loc, const std::string& group, Run& run, std::int64_t frames) {
+  h5::Handle g = h5::create_group(loc, group);
+  write_engine(g, run, frames, false);
+}
+
+CheckpointInfo read_checkpoint_info(const std::string& path, const std::string& group) {
+  h5::Handle file = h5::open_file(path);
+  h5::Handle f = open_engine(file, path, group);
   if (!h5::has_attr(f, "complete")) throw InputError("'" + path + "' is an incomplete checkpoint");
   try {
     if (h5::read_attr_int(f, "format_version") != kRunFileFormat)
@@ -205,8 +227,9 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
   }
 }
 
-void restore_checkpoint(const std::string& path, Run& run) {
-  h5::Handle f = h5::open_file(path);
+void restore_checkpoint(const std::string& path, Run& run, const std::string& group) {
+  h5::Handle file = h5::open_file(path);
+  h5::Handle f = open_engine(file, path, group);
   try {
     for (const auto& a : run.checkpoint_arrays()) {
       std::visit(

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include <hdf5.h>
+
 #include "libsim/run/run.hpp"
 
 namespace granflow::sim {
@@ -17,8 +19,13 @@ struct CheckpointInfo {
 };
 
 void write_checkpoint(const std::string& path, Run& run, std::int64_t frames);
-CheckpointInfo read_checkpoint_info(const std::string& path);
-// Fills `run` (built from the checkpoint's own scene) with the saved state.
-void restore_checkpoint(const std::string& path, Run& run);
+// The same content as a group of an open file: a finished run file keeps its
+// end state so (final_state/engine), which lets it be extended bit for bit.
+void write_engine_group(hid_t loc, const std::string& group, Run& run, std::int64_t frames);
+// `group` empty: the checkpoint file itself; else that group of the file.
+CheckpointInfo read_checkpoint_info(const std::string& path, const std::string& group = {});
+// Fills `run` (built from the checkpoint's own scene, or one that differs
+// only in t_end) with the saved state.
+void restore_checkpoint(const std::string& path, Run& run, const std::string& group = {});
 
 }  // namespace granflow::sim

@@ -127,8 +127,9 @@ RunFileWriter::RunFileWriter(std::string path, Run& run, bool force)
   fs::rename(partial_ + ".new", partial_);
 }
 
-RunFileWriter::RunFileWriter(std::string path, Run& run, const CheckpointInfo& from)
+RunFileWriter::RunFileWriter(std::string path, Run& run, const CheckpointInfo& from, const std::string& source)
     : path_(std::move(path)), partial_(partial_path(path_)), run_(run) {
+  const std::string& frames_from = source.empty() ? partial_ : source;
   const std::string fresh = partial_ + ".resume";
   {
     State start;  // the image counts start from the scene's own initial condition
@@ -139,7 +140,7 @@ RunFileWriter::RunFileWriter(std::string path, Run& run, const CheckpointInfo& f
   // Snapshot frames up to the checkpoint, from the killed run's file, a block at a time.
   if (from.frames > 0) {
     h5::Handle out = h5::open_file_rw(fresh);
-    read_snapshot_frames(partial_, run.scene(), from.frames, [&](const SnapshotBlock& b) {
+    read_snapshot_frames(frames_from, run.scene(), from.frames, [&](const SnapshotBlock& b) {
       h5::Handle dst = h5::open_group(out, "particles/all/" + b.group);
       if (b.first == 0) {
         h5::Appendable(dst, "step", H5T_NATIVE_INT64).append(b.steps.data(), b.steps.size());
@@ -344,6 +345,9 @@ void RunFileWriter::finish(double wall_seconds) {
       set_unit(g, "phi", kUnitAngle);
       set_unit(g, "omega", kUnitAngularVelocity);
     }
+    // The whole engine state (a checkpoint, 1.2): what `--resume RUN --set
+    // scene.t_end=T` continues from, bit for bit. A failed run's is useless.
+    if (run_.end() != RunEnd::failed) write_engine_group(g, "engine", run_, frames_);
   }
   const RunEnd end = run_.end();
   const bool done = end == RunEnd::completed || end == RunEnd::stopped_above || end == RunEnd::stopped_below;

@@ -34,7 +34,9 @@ class RunFileWriter final : public RunSink {
   // Resuming a killed run: `run` was restored from RUN.h5.ckpt; the snapshot
   // frames the checkpoint counted are copied from the old RUN.h5.partial into a
   // fresh one, the series are rewritten from the restored run, and the run goes on.
-  RunFileWriter(std::string path, Run& run, const CheckpointInfo& from);
+  // `source`: where those frames are (empty: the old RUN.h5.partial; a
+  // finished RUN.h5 when it is being extended).
+  RunFileWriter(std::string path, Run& run, const CheckpointInfo& from, const std::string& source = {});
   ~RunFileWriter() override;
   void snapshot(const State& s, double time) override;
   void checkpoint() override;

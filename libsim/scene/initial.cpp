@@ -5,6 +5,7 @@
 
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
+#include "libsim/io/initial_from.hpp"
 
 namespace granflow::sim {
 
@@ -27,6 +28,10 @@ void place_initial(const Scene& sc, State& s) {
   const double L = sc.L();
   s.resize(n, sc.effects.spin_active());
   s.step = 0;
+  if (!sc.initial_from.empty()) {
+    place_from_run(sc, s);
+    return;
+  }
   if (sc.layout == Layout::list) {
     for (std::size_t i = 0; i < n; ++i) {
       s.x[i] = sc.list_x[i] - L * std::floor(sc.list_x[i] / L);

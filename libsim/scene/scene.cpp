@@ -198,6 +198,16 @@ const Keyword kKeywords[] = {
        else bad(w, v, "must be paper or list");
      },
      [](const Scene& s) { return std::string(s.layout == Layout::paper ? "paper" : "list"); }},
+    {"initial", "from", "",
+     "a finished run file: start from its final positions, velocities and spins (same n; x scaled to this L)",
+     [](Scene& s, std::string_view v, const std::string& w) {
+       // Absolute: the scene text in the run file must still name it when resumed from elsewhere.
+       const auto t = trim(v);
+       for (unsigned char ch : t)  // scene_text() must read back, as for the name
+         if (ch == '#' || ch < 32 || ch == 127) bad(w, v, "a path cannot hold '#' or control characters here");
+       s.initial_from = t.empty() ? std::string() : std::filesystem::absolute(std::string(t)).lexically_normal().string();
+     },
+     [](const Scene& s) { return s.initial_from; }},
     {"initial", "u0", "0", "paper layout: initial x velocity of every disk", GF_REAL(u0)},
     {"initial", "v0", "0", "paper layout: initial y velocity of every disk", GF_REAL(v0)},
     {"initial", "omega0", "0", "paper layout: initial spin of every disk", GF_REAL(omega0)},
@@ -398,6 +408,12 @@ void validate(Scene& s) {
   require(fx >= 0.0 && fx < L, "output.flux_x", v(fx), "must be in [0, L) with L = " + v(L));
   for (std::int64_t p : s.track)
     require(p >= 1 && p <= s.n, "output.track", std::to_string(p), "no such particle (1 to n = " + std::to_string(s.n) + ")");
+  if (!s.initial_from.empty()) {
+    require(s.layout == Layout::paper, "initial.from", s.initial_from,
+            "contradicts initial.layout = list (the disks come from the run); give one of them");
+    require(s.u0 == 0.0 && s.v0 == 0.0 && s.omega0 == 0.0, "initial.from", s.initial_from,
+            "contradicts initial.u0, v0 or omega0 (the velocities come from the run); give one of them");
+  }
   if (s.layout == Layout::list) {
     const std::size_t n = static_cast<std::size_t>(s.n);
     auto check_len = [&](const std::vector<double>& l, const char* key, bool optional) {

@@ -50,6 +50,7 @@ struct Scene {
   Layout layout = Layout::paper;
   double u0 = 0.0, v0 = 0.0, omega0 = 0.0;        // paper layout: the same velocity for every disk
   std::vector<double> list_x, list_y, list_u, list_v, list_omega;  // list layout, one entry per disk
+  std::string initial_from;  // a finished run file whose final state starts this scene (absolute path); empty: none
   // [output]
   double energy_every = 1.0;
   std::vector<std::int64_t> track{1};  // paper's particle numbers, 1-based

@@ -107,6 +107,28 @@ TEST(RunInput, IncompleteAndFailedRunsFlaggedInEveryOutput) {
     EXPECT_NE(json.find("\"good_run\": false"), std::string::npos) << json;
     EXPECT_NE(json.find(want), std::string::npos) << json;
   }
+  // A failed run gets no flow state and no class, whatever its series look like.
+  {
+    RunData d = good();
+    d.completed = false;
+    d.end = "failed";
+    d.failure = "the state holds NaN or inf at t = 120";
+    const auto s = rep::analyze_run(rep::run_input(d)).summary;
+    EXPECT_EQ(s.flow.state, "failed");
+    EXPECT_FALSE(s.flow_class.available);
+    EXPECT_FALSE(s.clustering.clustered);
+    const std::string text = rep::format_run(s);
+    EXPECT_NE(text.find("[missing: no flow class from a failed run (the run failed: the state holds NaN or inf at t = "
+                        "120)]"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(text.find("failed: the run failed: the state holds NaN or inf at t = 120 (no flow state from a failed "
+                        "run)"),
+              std::string::npos)
+        << text;
+    for (const char* cls : {"accelerated", "uniform", "static"})
+      EXPECT_EQ(text.find(std::string("flow        ") + cls), std::string::npos) << text;
+  }
   // A run that stopped on its own criterion is a finished run.
   RunData d = good();
   d.completed = false;

@@ -49,7 +49,7 @@ TEST(RunFileViewerData, UnitsRadiiAndTheBaseAreStored) {
   const std::string path = run_to(dir, "a", "--set output.snapshot_every=5 --set scene.n_s=25");
   sim::h5::Handle f = sim::h5::open_file(path);
   EXPECT_EQ(sim::h5::read_attr_int(f, "format_version"), 1);  // readers of format 1 still read it
-  EXPECT_EQ(sim::h5::read_attr_int(f, "format_minor"), 1);
+  EXPECT_EQ(sim::h5::read_attr_int(f, "format_minor"), 2);
   EXPECT_EQ(unit_of(f, "particles/all/position/value"), "d");
   EXPECT_EQ(unit_of(f, "particles/all/position/time"), "tau");
   EXPECT_EQ(unit_of(f, "particles/all/velocity/value"), "d tau-1");

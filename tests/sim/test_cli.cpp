@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -110,6 +111,25 @@ TEST(Cli, ARunThatGoesBadStopsWithExit1AndLeavesAReadableFile) {
   EXPECT_EQ(d.end, "failed");
   EXPECT_FALSE(d.failure.empty());
   EXPECT_FALSE(d.mean_E.empty());
+
+  // Read back, it is marked: in the table, on stderr, and by exit 3.
+  const auto e = test::granflow("energy " + dir + "/bad.h5 --at 0");
+  EXPECT_EQ(e.code, 3) << e.output;
+  EXPECT_NE(e.output.find("granflow energy: note: '" + dir +
+                          "/bad.h5' is a failed run (see its attribute failure); its last frames may be bad\n"),
+            std::string::npos)
+      << e.output;
+  EXPECT_NE(e.output.find("# WARNING " + dir + "/bad.h5: FAILED RUN: " + d.failure), std::string::npos) << e.output;
+  EXPECT_NE(e.output.find("    status          FAILED\n"), std::string::npos) << e.output;
+}
+
+TEST(Cli, EnergyOfAGoodRunHasNoMarkAndExit0) {
+  const std::string dir = test::temp_dir("cligood");
+  ASSERT_EQ(test::granflow("run --set scene.t_end=0.1 -q -o " + dir + "/good.h5").code, 0);
+  const auto e = test::granflow("energy " + dir + "/good.h5 --at 0");
+  EXPECT_EQ(e.code, 0) << e.output;
+  EXPECT_EQ(e.output.find("WARNING"), std::string::npos) << e.output;
+  EXPECT_EQ(e.output.find("status"), std::string::npos) << e.output;
 }
 
 TEST(Cli, ShippedScenesAllLoad) {
@@ -122,4 +142,18 @@ TEST(Cli, ShippedScenesAllLoad) {
     EXPECT_EQ(r.code, 0) << f.path() << r.output;
   }
   EXPECT_GE(count, 10);
+}
+
+TEST(Cli, QuietKeepsTheOneLineSummarySilentPrintsNothing) {
+  const std::string dir = test::temp_dir("cliquiet");
+  const auto q = test::granflow("run --set scene.t_end=0.1 -q -o " + dir + "/q.h5");
+  ASSERT_EQ(q.code, 0) << q.output;
+  EXPECT_EQ(q.output.rfind("granflow run: completed at t = 0.1 after ", 0), 0u) << q.output;
+  EXPECT_EQ(q.output.substr(q.output.size() - std::string("; wrote " + dir + "/q.h5\n").size()),
+            "; wrote " + dir + "/q.h5\n");
+  EXPECT_EQ(std::count(q.output.begin(), q.output.end(), '\n'), 1) << q.output;
+  const auto s = test::granflow("run --set scene.t_end=0.1 --silent -o " + dir + "/s.h5");
+  EXPECT_EQ(s.code, 0);
+  EXPECT_EQ(s.output, "");
+  EXPECT_TRUE(sim::read_run_file(dir + "/s.h5").completed);
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "same_datasets.hpp"
 #include "libsim/io/h5.hpp"
 #include "libsim/io/run_file.hpp"
 
@@ -97,7 +98,9 @@ TEST(Resume, AFinishedRunSaysSoAndIsLeftAlone) {
   ::stat(whole.c_str(), &before);
   const auto r = test::granflow("run --resume " + whole);
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.output.find("is finished (completed at t = 800); nothing to resume"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is finished (completed at t = 800); nothing to resume (to extend it: --set scene.t_end=T)"),
+            std::string::npos)
+      << r.output;
   struct stat after {};
   ::stat(whole.c_str(), &after);
   EXPECT_EQ(before.st_mtim.tv_nsec, after.st_mtim.tv_nsec);
@@ -112,4 +115,85 @@ TEST(Resume, NothingToResumeIsAnError) {
   const auto s = test::granflow("run datasets/x.ini --resume /tmp/a.h5");
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.output.find("--resume continues the run's own scene"), std::string::npos) << s.output;
+}
+
+// Runs that continue: a finished run extended to a later t_end ends with the
+// bits of one run straight there, every dataset of the file (an end off the
+// energy and snapshot cadences, whose extra end sample must go).
+const std::string kExtendScene =
+    "--set scene.rho=1.0 --set output.snapshot_every=7 --set output.track=1,5 --set output.energy_every=2 -q";
+
+TEST(Extend, AFinishedRunExtendedGivesTheBitsOfOneLongRun) {
+  const std::string dir = test::temp_dir("extend");
+  ASSERT_EQ(test::granflow("run " + kExtendScene + " --set scene.t_end=300 -o " + dir + "/long.h5").code, 0);
+  ASSERT_EQ(test::granflow("run " + kExtendScene + " --set scene.t_end=151.3 -o " + dir + "/ext.h5").code, 0);
+  const auto e = test::granflow("run --resume " + dir + "/ext.h5 --set scene.t_end=300");
+  ASSERT_EQ(e.code, 0) << e.output;
+  EXPECT_NE(e.output.find("granflow run: extending '" + dir + "/ext.h5' from t = 151.3 to t = 300 into '" + dir +
+                          "/ext.h5'"),
+            std::string::npos)
+      << e.output;
+  EXPECT_EQ(test::differing_datasets(dir + "/long.h5", dir + "/ext.h5"), std::vector<std::string>{});
+  EXPECT_FALSE(fs::exists(dir + "/ext.h5.partial"));
+  EXPECT_FALSE(fs::exists(dir + "/ext.h5.ckpt"));
+  // Twice, into another file: the extended run stays as it was.
+  ASSERT_EQ(test::granflow("run " + kExtendScene + " --set scene.t_end=100 -o " + dir + "/a.h5").code, 0);
+  ASSERT_EQ(test::granflow("run --resume " + dir + "/a.h5 --set scene.t_end=200 -q -o " + dir + "/b.h5").code, 0);
+  EXPECT_EQ(sim::read_run_file(dir + "/a.h5").energy_time.back(), 100.0);
+  ASSERT_EQ(test::granflow("run --resume " + dir + "/b.h5 --set scene.t_end=300 -q").code, 0);
+  EXPECT_EQ(test::differing_datasets(dir + "/long.h5", dir + "/b.h5"), std::vector<std::string>{});
+}
+
+TEST(Extend, RefusesWhatCannotBeExtended) {
+  const std::string dir = test::temp_dir("extendno");
+  const std::string run = dir + "/r.h5";
+  ASSERT_EQ(test::granflow("run --set scene.t_end=10 -q -o " + run).code, 0);
+  auto r = test::granflow("run --resume " + run + " --set scene.t_end=5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: scene.t_end = 5 is not after the run's own t_end = 10: nothing to extend\n");
+  r = test::granflow("run --resume " + run + " --set scene.sin_theta=0.3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: --set scene.sin_theta=0.3: extending a finished run changes only "
+                      "scene.t_end (a run with other keys is another run: start it with [initial] from = " +
+                          run + ")\n");
+  ASSERT_EQ(test::granflow("run --set scene.t_end=10 -q -o " + dir + "/other.h5").code, 0);
+  r = test::granflow("run --resume " + run + " --set scene.t_end=20 -o " + dir + "/other.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: '" + dir +
+                          "/other.h5' exists; granflow never overwrites a result unless asked (--force)\n");
+  const auto bad = test::granflow("run --set scene.dt=0.02 --set scene.t_end=50 -q --allow-unstable-dt -o " + dir + "/bad.h5");
+  ASSERT_EQ(bad.code, 1) << bad.output;
+  r = test::granflow("run --resume " + dir + "/bad.h5 --set scene.t_end=60");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output.rfind("granflow run: error: '" + dir + "/bad.h5' is a failed run (", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("): it cannot be continued\n"), std::string::npos) << r.output;
+}
+
+// SIGTERM (and SIGINT) write a checkpoint before the run ends, with no
+// periodic checkpoint configured: the stopped run resumes to the same bits.
+TEST(Signal, SigtermCheckpointsAndTheRunResumesToTheSameBits) {
+  const std::string dir = test::temp_dir("sigterm");
+  const std::string scene =
+      "--set scene.rho=1.0 --set scene.t_end=800 --set output.snapshot_every=7 --set output.checkpoint_wall=0 -q";
+  ASSERT_EQ(test::granflow("run " + scene + " -o " + dir + "/whole.h5").code, 0);
+  const std::string out = dir + "/stopped.h5";
+  const auto stopped = test::granflow_shell("bash -c '" + std::string(GRANFLOW_BIN) + " run " + scene + " -o " + out +
+                                            " & pid=$!; for k in $(seq 2000); do [ -e " + out +
+                                            ".partial ] && break; sleep 0.01; done; sleep 0.6; kill -TERM $pid; wait $pid'");
+  ASSERT_EQ(stopped.code, 143) << stopped.output;
+  EXPECT_NE(stopped.output.find("granflow run: stopped by SIGTERM at t = "), std::string::npos) << stopped.output;
+  EXPECT_NE(stopped.output.find("; checkpoint written; continue with: granflow run --resume " + out + "\n"),
+            std::string::npos)
+      << stopped.output;
+  ASSERT_TRUE(fs::exists(out + ".ckpt"));
+  {
+    sim::h5::Handle ckpt = sim::h5::open_file(out + ".ckpt");
+    const std::int64_t step = sim::h5::read_attr_int(ckpt, "step");
+    EXPECT_GT(step, 0);
+    EXPECT_LT(step, 8000000);
+    EXPECT_EQ(step % 4096, 0);  // where the run looks at the clock
+  }
+  const auto resumed = test::granflow("run --resume " + out + " -q");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_EQ(test::differing_datasets(dir + "/whole.h5", out), std::vector<std::string>{});
 }
