@@ -78,7 +78,7 @@ void place_from_run(const Scene& sc, State& s) {
     const Overlap o = deepest_overlap(sc, s);
     if (o.depth > 0.01 * kDiameter)
       refuse("with x scaled by L / L_run = " + format_number(scale) + ", " + o.who + " overlap by " +
-             format_number(o.depth) + " d (more than 0.01 d); start from a more dilute run or keep its n_s");
+             format_4g(o.depth) + " d (more than 0.01 d); start from a more dilute run or keep its n_s");
   }
 }
 

@@ -197,3 +197,57 @@ TEST(Signal, SigtermCheckpointsAndTheRunResumesToTheSameBits) {
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_EQ(test::differing_datasets(dir + "/whole.h5", out), std::vector<std::string>{});
 }
+
+// [initial] from = RUN.h5: a new scene starts from a run's final state, at
+// another angle, or another length (density) with x scaled.
+TEST(InitialFrom, ANewSceneStartsFromARunsFinalState) {
+  const std::string dir = test::temp_dir("from");
+  const std::string a = dir + "/a.h5";
+  ASSERT_EQ(test::granflow("run --set scene.rho=0.5 --set scene.t_end=30 -q -o " + a).code, 0);
+  const sim::RunData src = sim::read_run_file(a);
+  ASSERT_EQ(src.n, 10);
+  auto frame0 = [](const std::string& path, const char* group) {
+    sim::h5::Handle f = sim::h5::open_file(path);
+    sim::h5::Handle g = sim::h5::open_group(f, std::string("particles/all/") + group);
+    return sim::h5::read_double_rows(g, "value", 0, 1);
+  };
+  // Another angle: the same disks, the same velocities and spins at t = 0.
+  const std::string b = dir + "/b.h5";
+  const auto rb = test::granflow("run --set initial.from=" + a + " --set scene.n=10 --set scene.sin_theta=0.3 "
+                                 "--set scene.t_end=1 -q -o " + b);
+  ASSERT_EQ(rb.code, 0) << rb.output;
+  const auto pos = frame0(b, "position"), vel = frame0(b, "velocity"), omega = frame0(b, "angular_velocity");
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(pos[2 * i], src.final_x[i]);
+    EXPECT_EQ(pos[2 * i + 1], src.final_y[i]);
+    EXPECT_EQ(vel[2 * i], src.final_vx[i]);
+    EXPECT_EQ(vel[2 * i + 1], src.final_vy[i]);
+    EXPECT_EQ(omega[i], src.final_omega[i]);
+  }
+  EXPECT_EQ(sim::read_run_file(b).scene.at("initial.from"), a);
+  // Twice the length (rho 0.25): x scaled by L / L_run, the rest kept.
+  const std::string c = dir + "/c.h5";
+  ASSERT_EQ(test::granflow("run --set initial.from=" + a + " --set scene.n=10 --set scene.n_s=40 --set scene.t_end=1 -q -o " + c).code, 0);
+  const double scale = sim::read_run_file(c).L / src.L;
+  EXPECT_EQ(scale, 2.0);
+  const auto pos_c = frame0(c, "position");
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_EQ(pos_c[2 * i], src.final_x[i] * scale);
+    EXPECT_EQ(pos_c[2 * i + 1], src.final_y[i]);
+  }
+  // What cannot start from it, each with its reason.
+  auto r = test::granflow("run --set initial.from=" + a + " --set scene.t_end=1 -q -o " + dir + "/x.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: initial.from = " + a +
+                          ": the run has n = 10 disks, this scene n = 20 (give scene.n = 10)\n");
+  r = test::granflow("run --set initial.from=" + a + " --set scene.n=10 --set scene.n_s=10 --set scene.t_end=1 -q -o " +
+                     dir + "/x.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: initial.from = " + a +
+                          ": with x scaled by L / L_run = 0.5, disks 4 and 7 overlap by 0.2011 d (more than 0.01 d); "
+                          "start from a more dilute run or keep its n_s\n");
+  r = test::granflow("run --set initial.from=" + dir + "/none.h5 --set scene.t_end=1 -q -o " + dir + "/x.h5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(dir + "/none.h5' does not exist"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir + "/x.h5"));
+}
