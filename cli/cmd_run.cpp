@@ -16,6 +16,7 @@
 #include "libsim/integrate/stability.hpp"
 #include "libsim/io/checkpoint.hpp"
 #include "libsim/io/continuation.hpp"
+#include "libsim/io/output_size.hpp"
 #include "libsim/io/probe.hpp"
 #include "libsim/scene/initial.hpp"
 #include "libsim/io/run_file.hpp"
@@ -103,6 +104,16 @@ int cmd_run(const std::vector<std::string>& args) {
   const bool silent = vm.count("silent") > 0, quiet = silent || vm.count("quiet") > 0;
   if (dt_check.verdict != sim::DtVerdict::ok && !resume && !silent)
     std::fprintf(stderr, "granflow run: warning: %s\n", dt_check.warning().c_str());
+  // The whole run file is written afresh (a resume or an extension copies what it keeps): it must fit.
+  {
+    const sim::ProjectedSize size = sim::projected_size(scene);
+    const std::string folder = fs::path(out).parent_path().empty() ? "." : fs::path(out).parent_path().string();
+    const std::uint64_t free = sim::free_bytes(folder);
+    if (size.bytes > free)
+      throw sim::InputError("the run would write " + size.summary() + " into '" + folder + "', but only " +
+                            sim::bytes_text(free) + " are free there; raise output.snapshot_every or make room");
+    if (!quiet) std::fprintf(stderr, "granflow run: projected output %s\n", size.summary().c_str());
+  }
   // A scene that starts from another run reads that file: in a child first, as every handed file.
   if (!scene.initial_from.empty())
     sim::probe_read(scene.initial_from, [&] {

@@ -25,6 +25,7 @@ add_library(granflow_sim
   io/checkpoint.cpp
   io/continuation.cpp
   io/initial_from.cpp
+  io/output_size.cpp
   io/probe.cpp)
 add_library(granflow::sim ALIAS granflow_sim)
 set_target_properties(granflow_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME granflow_sim)

@@ -157,3 +157,38 @@ TEST(Cli, QuietKeepsTheOneLineSummarySilentPrintsNothing) {
   EXPECT_EQ(s.output, "");
   EXPECT_TRUE(sim::read_run_file(dir + "/s.h5").completed);
 }
+
+// Before a run starts: its projected size, and a refusal with the figure and
+// the free space when it does not fit (GRANFLOW_FREE_BYTES stands in for the disk).
+TEST(Cli, TheProjectedSizeIsShownAndARunThatDoesNotFitIsRefused) {
+  const std::string dir = test::temp_dir("clisize");
+  const std::string scene = "--set scene.t_end=100 --set output.snapshot_every=0.1";
+  const auto shown = test::granflow("run " + scene + " -o " + dir + "/a.h5");
+  ASSERT_EQ(shown.code, 0) << shown.output;
+  const std::string line = "granflow run: projected output about 1.41 MB (1001 frames of 20 disks, 102 mean-E samples; "
+                           "+ 21 B per crossing of x_f)\n";
+  EXPECT_NE(shown.output.find(line), std::string::npos) << shown.output;
+  // The projection is the file within 5% here (1001 frames: the data dominate).
+  const double actual = static_cast<double>(fs::file_size(dir + "/a.h5"));
+  EXPECT_NEAR(actual / 1.41e6, 1.0, 0.05) << actual;
+
+  const auto refused = test::granflow_shell("GRANFLOW_FREE_BYTES=1000000 " + std::string(GRANFLOW_BIN) + " run " + scene +
+                                            " -o " + dir + "/b.h5");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_EQ(refused.output, "granflow run: error: the run would write about 1.41 MB (1001 frames of 20 disks, 102 "
+                            "mean-E samples; + 21 B per crossing of x_f) into '" + dir +
+                                "', but only 1 MB are free there; raise output.snapshot_every or make room\n");
+  EXPECT_FALSE(fs::exists(dir + "/b.h5.partial"));
+  // The case: fig4 with a snapshot every 0.001 for 10 time units, refused on a disk of 100 MB.
+  const auto fig4 = test::granflow_shell("GRANFLOW_FREE_BYTES=100000000 " + std::string(GRANFLOW_BIN) + " run " +
+                                         std::string(GRANFLOW_SOURCE_DIR) +
+                                         "/datasets/scenes/fig4.ini --set output.snapshot_every=0.001 --set "
+                                         "scene.t_end=10 -o " + dir + "/c.h5");
+  EXPECT_EQ(fig4.code, 2);
+  EXPECT_NE(fig4.output.find("the run would write about 562 MB (10001 frames of 1000 disks"), std::string::npos)
+      << fig4.output;
+  const auto bad = test::granflow_shell("GRANFLOW_FREE_BYTES=lots " + std::string(GRANFLOW_BIN) + " run " + scene +
+                                        " -o " + dir + "/d.h5");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.output, "granflow run: error: GRANFLOW_FREE_BYTES = 'lots' is not a whole number of bytes >= 0\n");
+}
