@@ -1,4 +1,6 @@
 #include <boost/program_options.hpp>
+#include <unistd.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -12,7 +14,9 @@
 #include "cli/progress.hpp"
 #include "cli/safe_read.hpp"
 #include "cli/stop_signal.hpp"
+#include "cli/thermo_printer.hpp"
 #include "libsim/core/errors.hpp"
+#include "libsim/core/format.hpp"
 #include "libsim/integrate/stability.hpp"
 #include "libsim/io/checkpoint.hpp"
 #include "libsim/io/continuation.hpp"
@@ -37,7 +41,9 @@ int cmd_run(const std::vector<std::string>& args) {
       "output,o", po::value(&out), "run file to write (HDF5)")("force", "replace an existing run file (only that)")(
       "allow-unstable-dt", "run a scene.dt beyond the integrator's stability bound (with a warning)")(
       "quiet,q", "no progress output: only warnings and the final one-line summary")(
-      "silent", "print nothing but errors (not even the summary)")("resume", po::value<std::string>(),
+      "silent", "print nothing but errors (not even the summary)")(
+      "thermo", po::value<double>(), "print a line every N time units (t, mean E, mean velocity, granular temperature, "
+                                     "contacts, rate) and keep them in the run file's thermo/ (sets output.thermo_every)")("resume", po::value<std::string>(),
                                         "continue the killed or stopped run RUN.h5 from its last checkpoint (no scene, no --set); with --set "
                                         "scene.t_end=T, extend the finished RUN.h5 to T (in place, or into -o)");
   po::options_description hidden;
@@ -50,6 +56,12 @@ int cmd_run(const std::vector<std::string>& args) {
     return 0;
   }
   const bool resume = vm.count("resume") > 0;
+  if (vm.count("thermo")) {
+    const double every = vm["thermo"].as<double>();
+    if (resume) throw sim::InputError("--thermo with --resume: the run keeps its own output.thermo_every");
+    if (!(every > 0.0)) throw sim::InputError("--thermo " + sim::format_number(every) + ": must be a positive time");
+    sets.push_back("output.thermo_every=" + sim::format_number(every));
+  }
   // --resume with --set scene.t_end=T: a finished run extended (to -o, or in place).
   const bool extend = resume && !sets.empty();
   std::string source;  // the finished run an extension continues
@@ -145,6 +157,9 @@ int cmd_run(const std::vector<std::string>& args) {
     std::fprintf(stderr, "granflow run: scene '%s': n = %lld, L = %g, rho = %g, sin theta = %g, t_end = %g, dt = %g\n  %s\n",
                  scene.name.c_str(), static_cast<long long>(scene.n), scene.L(), scene.rho(), scene.sin_theta,
                  scene.t_end, scene.dt, run.description().c_str());
+  // Thermo lines on stdout (the progress is on stderr): -q keeps them, --silent not.
+  ThermoPrinter thermo_printer(!quiet && isatty(2) != 0);
+  if (scene.thermo_every > 0 && !silent) writer.on_thermo = [&](const sim::ThermoRow& r) { thermo_printer(r); };
   Progress progress("run", quiet);
   const auto t0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };

@@ -13,6 +13,7 @@ add_library(granflow_sim
   run/run.cpp
   run/throughput.cpp
   study/accuracy.cpp
+  observe/thermo.cpp
   io/h5.cpp
   io/h5_rows.cpp
   io/lammps_dump.cpp

@@ -34,7 +34,8 @@ ProjectedSize projected_size(const Scene& sc) {
   const std::uint64_t frame = n * (16 + 8 + 16 + (spin ? 16 : 0)) + groups * 16 + kPerFrameIndex;
   // A sample: mean_E and E_tracked (step, time, values), once in the series and once in final_state/engine.
   const std::uint64_t sample = (24 + 16 + 8 * k) + (24 + 8 * k);
-  p.bytes = kFixed + p.frames * frame + p.samples * sample + n * kEnginePerDisk;
+  p.thermo_rows = sc.thermo_every > 0 ? steps / static_cast<std::uint64_t>(sc.every_steps(sc.thermo_every)) + 1 : 0;
+  p.bytes = kFixed + p.frames * frame + p.samples * sample + n * kEnginePerDisk + p.thermo_rows * 7 * 8;
   return p;
 }
 

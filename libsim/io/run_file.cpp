@@ -150,8 +150,54 @@ RunFileWriter::RunFileWriter(std::string path, Run& run, const CheckpointInfo& f
     });
   }
   frames_ = from.frames;
+  if (run.scene().thermo_every > 0) take_thermo_rows(frames_from);
   flush(fresh);  // the restored series, all of them
   fs::rename(fresh, partial_);
+}
+
+namespace {
+
+constexpr const char* kThermoDoubles[] = {"time", "mean_E", "mean_vx", "mean_vy", "T_gran"};
+
+std::vector<double>* thermo_column(ThermoSeries& t, std::string_view name) {
+  if (name == "time") return &t.time;
+  if (name == "mean_E") return &t.mean_E;
+  if (name == "mean_vx") return &t.mean_vx;
+  if (name == "mean_vy") return &t.mean_vy;
+  return &t.T_gran;
+}
+
+}  // namespace
+
+// The rows of the run being continued up to the step it continues from:
+// a function of the state, they are what this run would have written.
+void RunFileWriter::take_thermo_rows(const std::string& source) {
+  const Scene& sc = run_.scene();
+  const auto most = static_cast<hsize_t>(sc.total_steps() / sc.every_steps(sc.thermo_every) + 1);
+  h5::Handle f = h5::open_file(source);
+  try {
+    if (!h5::exists(f, "thermo")) throw InputError("has no thermo/ group though its scene sets output.thermo_every");
+    h5::Handle g = h5::open_group(f, "thermo");
+    ThermoSeries t;
+    t.step = h5::read_ints(g, "step", {{}, most});
+    t.contacts = h5::read_ints(g, "contacts", {{}, most});
+    for (const char* name : kThermoDoubles) *thermo_column(t, name) = h5::read_doubles(g, name, {{}, most});
+    std::size_t keep = 0;
+    while (keep < t.step.size() && t.step[keep] <= run_.state().step) ++keep;
+    for (const char* name : kThermoDoubles)
+      if (thermo_column(t, name)->size() < keep) throw InputError(std::string("thermo/") + name + " is shorter than thermo/step");
+    if (t.contacts.size() < keep) throw InputError("thermo/contacts is shorter than thermo/step");
+    for (std::size_t i = 0; i < keep; ++i)
+      pending_thermo_.push({t.step[i], t.time[i], t.mean_E[i], t.mean_vx[i], t.mean_vy[i], t.T_gran[i], t.contacts[i]});
+  } catch (const InputError& e) {
+    throw InputError("'" + source + "': " + e.what());
+  }
+}
+
+void RunFileWriter::sample(const State& s, double time) {
+  const ThermoRow row = thermo_row(run_.scene(), s, time);
+  pending_thermo_.push(row);
+  if (on_thermo) on_thermo(row);
 }
 
 void RunFileWriter::create_layout(const std::string& file) {
@@ -214,6 +260,18 @@ void RunFileWriter::create_layout(const std::string& file) {
     h5::Appendable(t, "value", H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(sc.track.size())}, kChunk);
     set_unit(t, "time", kUnitTime);
     set_unit(t, "value", kUnitEnergy);
+  }
+  if (sc.thermo_every > 0) {  // 1.2
+    h5::Handle t = h5::create_group(f, "thermo");
+    h5::write_attr(t, "every", sc.thermo_every);
+    h5::Appendable(t, "step", H5T_NATIVE_INT64, {}, kChunk);
+    for (const char* name : kThermoDoubles) h5::Appendable(t, name, H5T_NATIVE_DOUBLE, {}, kChunk);
+    h5::Appendable(t, "contacts", H5T_NATIVE_INT64, {}, kChunk);
+    set_unit(t, "time", kUnitTime);
+    set_unit(t, "mean_E", kUnitEnergy);
+    set_unit(t, "mean_vx", kUnitVelocity);
+    set_unit(t, "mean_vy", kUnitVelocity);
+    set_unit(t, "T_gran", kUnitEnergy);
   }
   {
     h5::Handle c = h5::create_group(f, "crossings");
@@ -287,6 +345,15 @@ void RunFileWriter::flush(const std::string& file) {
     h5::Appendable(g, "particle", H5T_NATIVE_INT32).append(c.particle.data() + a, m);
     h5::Appendable(g, "direction", H5T_NATIVE_INT8).append(c.direction.data() + a, m);
     crossings_written_ = c.size();
+  }
+  if (pending_thermo_.size() > 0) {
+    const hsize_t m = pending_thermo_.size();
+    h5::Handle g = h5::open_group(f, "thermo");
+    h5::Appendable(g, "step", H5T_NATIVE_INT64).append(pending_thermo_.step.data(), m);
+    for (const char* name : kThermoDoubles)
+      h5::Appendable(g, name, H5T_NATIVE_DOUBLE).append(thermo_column(pending_thermo_, name)->data(), m);
+    h5::Appendable(g, "contacts", H5T_NATIVE_INT64).append(pending_thermo_.contacts.data(), m);
+    pending_thermo_.clear();
   }
   if (!pending_step_.empty()) {
     const hsize_t m = pending_step_.size();

@@ -12,6 +12,7 @@
 
 #include "libsim/io/h5.hpp"
 #include "libsim/observe/images.hpp"
+#include "libsim/observe/thermo.hpp"
 #include "libsim/run/run.hpp"
 
 namespace granflow::sim {
@@ -40,6 +41,9 @@ class RunFileWriter final : public RunSink {
   ~RunFileWriter() override;
   void snapshot(const State& s, double time) override;
   void checkpoint() override;
+  // A thermo row (scene output.thermo_every): kept for thermo/, and shown to `on_thermo` if set.
+  void sample(const State& s, double time) override;
+  std::function<void(const ThermoRow&)> on_thermo;
   // Writes the final state and the run's status, and moves the file into place.
   void finish(double wall_seconds);
   const std::string& path() const { return path_; }
@@ -58,6 +62,8 @@ class RunFileWriter final : public RunSink {
   std::vector<std::int64_t> pending_step_;
   std::vector<double> pending_time_, pending_position_, pending_velocity_, pending_omega_, pending_angle_;
   std::vector<std::int32_t> pending_image_;
+  ThermoSeries pending_thermo_;
+  void take_thermo_rows(const std::string& source);
   ImageCounter images_;
   bool finished_ = false;
 };

@@ -166,6 +166,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   const std::int64_t e_every = scene_.every_steps(scene_.energy_every);
   const std::int64_t s_every = scene_.snapshot_every > 0 ? scene_.every_steps(scene_.snapshot_every) : 0;
   const std::int64_t c_every = scene_.checkpoint_every > 0 ? scene_.every_steps(scene_.checkpoint_every) : 0;
+  const std::int64_t t_every = scene_.thermo_every > 0 ? scene_.every_steps(scene_.thermo_every) : 0;
   constexpr std::int64_t kHealthEvery = 1000;
   const std::int64_t below_from = std::llround(scene_.stop_below_after / scene_.dt);
   const double wall_every = scene_.checkpoint_wall;
@@ -174,6 +175,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   if (state_.step == 0) {
     energy_.record(state_, 0.0);
     if (sink && s_every) sink->snapshot(state_, 0.0);
+    if (sink && t_every) sink->sample(state_, 0.0);
   }
   end_ = RunEnd::running;
   while (state_.step < total) {
@@ -187,6 +189,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
       if (scene_.stop_mean_E_below > 0.0 && s >= below_from && E < scene_.stop_mean_E_below) end_ = RunEnd::stopped_below;
     }
     if (sink && s_every && s % s_every == 0) sink->snapshot(state_, time());
+    if (sink && t_every && s % t_every == 0) sink->sample(state_, time());
     if (end_ != RunEnd::running) break;
     bool checkpoint_now = sink && c_every && s % c_every == 0;
     if ((s & 4095) == 0) {  // the clock is read every 4096 steps only

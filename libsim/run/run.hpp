@@ -26,6 +26,8 @@ class RunSink {
   virtual void snapshot(const State& s, double time) = 0;
   // Called at every checkpoint interval and at the end: new records may be flushed.
   virtual void checkpoint() = 0;
+  // Called every output.thermo_every (and at t = 0), when the scene asks for it.
+  virtual void sample(const State&, double /*time*/) {}
 };
 
 class Run {

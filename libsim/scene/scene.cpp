@@ -243,6 +243,9 @@ const Keyword kKeywords[] = {
     {"output", "snapshot_every", "10", "interval in time of snapshots of all disks (0: none)", GF_REAL(snapshot_every)},
     {"output", "checkpoint_every", "0", "interval in simulated time of checkpoints (0: none)", GF_REAL(checkpoint_every)},
     {"output", "checkpoint_wall", "60", "wall-clock seconds between checkpoints (0: none)", GF_REAL(checkpoint_wall)},
+    {"output", "thermo_every", "0",
+     "interval in time of thermo rows (t, mean E, mean velocity, granular temperature, contacts) in thermo/ (0: none)",
+     GF_REAL(thermo_every)},
     {"stop", "mean_E_above", "0", "stop the run when mean E exceeds this (0: never)", GF_REAL(stop_mean_E_above)},
     {"stop", "mean_E_below", "0", "stop the run when mean E falls below this (0: never)", GF_REAL(stop_mean_E_below)},
     {"stop", "below_after", "10", "the mean_E_below test applies from this time on", GF_REAL(stop_below_after)},
@@ -402,6 +405,7 @@ void validate(Scene& s) {
   require(s.snapshot_every >= 0.0, "output.snapshot_every", v(s.snapshot_every), "must be >= 0");
   require(s.checkpoint_every >= 0.0, "output.checkpoint_every", v(s.checkpoint_every), "must be >= 0");
   require(s.checkpoint_wall >= 0.0, "output.checkpoint_wall", v(s.checkpoint_wall), "must be >= 0");
+  require(s.thermo_every >= 0.0, "output.thermo_every", v(s.thermo_every), "must be >= 0");
   require(s.stop_mean_E_above >= 0.0, "stop.mean_E_above", v(s.stop_mean_E_above), "must be >= 0");
   require(s.stop_mean_E_below >= 0.0, "stop.mean_E_below", v(s.stop_mean_E_below), "must be >= 0");
   const double fx = s.flux_plane();

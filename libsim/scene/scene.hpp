@@ -58,6 +58,7 @@ struct Scene {
   double snapshot_every = 10.0;        // 0: none
   double checkpoint_every = 0.0;       // simulated time; 0: none
   double checkpoint_wall = 60.0;       // wall-clock seconds; 0: none
+  double thermo_every = 0.0;           // interval in time of the thermo rows (observe/thermo.hpp); 0: none
   // [stop]
   double stop_mean_E_above = 0.0;  // 0: off. The phase diagram's "accelerated" (500)
   double stop_mean_E_below = 0.0;  // 0: off. Its "static" threshold

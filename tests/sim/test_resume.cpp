@@ -121,7 +121,8 @@ TEST(Resume, NothingToResumeIsAnError) {
 // bits of one run straight there, every dataset of the file (an end off the
 // energy and snapshot cadences, whose extra end sample must go).
 const std::string kExtendScene =
-    "--set scene.rho=1.0 --set output.snapshot_every=7 --set output.track=1,5 --set output.energy_every=2 -q";
+    "--set scene.rho=1.0 --set output.snapshot_every=7 --set output.track=1,5 --set output.energy_every=2 "
+    "--set output.thermo_every=3 -q";
 
 TEST(Extend, AFinishedRunExtendedGivesTheBitsOfOneLongRun) {
   const std::string dir = test::temp_dir("extend");
@@ -134,6 +135,7 @@ TEST(Extend, AFinishedRunExtendedGivesTheBitsOfOneLongRun) {
             std::string::npos)
       << e.output;
   EXPECT_EQ(test::differing_datasets(dir + "/long.h5", dir + "/ext.h5"), std::vector<std::string>{});
+  EXPECT_EQ(test::dataset_bytes(dir + "/ext.h5").at("thermo/step").size(), 8u * 101);  // t = 0, 3, .., 300
   EXPECT_FALSE(fs::exists(dir + "/ext.h5.partial"));
   EXPECT_FALSE(fs::exists(dir + "/ext.h5.ckpt"));
   // Twice, into another file: the extended run stays as it was.
@@ -174,7 +176,8 @@ TEST(Extend, RefusesWhatCannotBeExtended) {
 TEST(Signal, SigtermCheckpointsAndTheRunResumesToTheSameBits) {
   const std::string dir = test::temp_dir("sigterm");
   const std::string scene =
-      "--set scene.rho=1.0 --set scene.t_end=800 --set output.snapshot_every=7 --set output.checkpoint_wall=0 -q";
+      "--set scene.rho=1.0 --set scene.t_end=800 --set output.snapshot_every=7 --set output.checkpoint_wall=0 "
+      "--set output.thermo_every=5 -q";
   ASSERT_EQ(test::granflow("run " + scene + " -o " + dir + "/whole.h5").code, 0);
   const std::string out = dir + "/stopped.h5";
   const auto stopped = test::granflow_shell("bash -c '" + std::string(GRANFLOW_BIN) + " run " + scene + " -o " + out +
