@@ -1,4 +1,4 @@
-add_executable(granflow main.cpp cmd_run.cpp stop_signal.cpp cmd_bench.cpp cmd_info.cpp cmd_energy.cpp cmd_export.cpp cmd_picture.cpp picture.cpp safe_read.cpp)
+add_executable(granflow main.cpp cmd_run.cpp stop_signal.cpp cmd_bench.cpp cmd_info.cpp cmd_energy.cpp cmd_export.cpp cmd_picture.cpp picture.cpp mp4.cpp safe_read.cpp)
 target_link_libraries(granflow PRIVATE granflow::sim Boost::program_options)
 target_sources(granflow PRIVATE cmd_accuracy.cpp)
 # granflow analyze: needs libanalysis; its report library lives in libanalysis/report.

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "cli/mp4.hpp"
 #include "cli/options.hpp"
 #include "cli/picture.hpp"
 #include "cli/run_notes.hpp"
@@ -105,13 +106,14 @@ int cmd_snapshot(const std::vector<std::string>& args) {
 
 int cmd_movie(const std::vector<std::string>& args) {
   po::options_description opts(
-      "granflow movie RUN.h5 -o FILE.gif [options]\n\n"
-      "The snapshot frames from --from to --to as an animated GIF (gnuplot), drawn as\n"
-      "granflow snapshot draws one; one colour scale for the whole movie.\n\nOptions");
+      "granflow movie RUN.h5 -o FILE.gif|FILE.mp4 [options]\n\n"
+      "The snapshot frames from --from to --to as an animated GIF (gnuplot) or an H.264 MP4\n"
+      "(gnuplot's PNGs encoded by ffmpeg, when it is installed), drawn as granflow snapshot\n"
+      "draws one; one colour scale for the whole movie.\n\nOptions");
   std::string run_path, out, colour = "speed";
   double from = -INFINITY, to = INFINITY, fps = 10.0;
   std::size_t every = 1;
-  opts.add_options()("help,h", "this help")("output,o", po::value(&out), "movie to write: .gif")(
+  opts.add_options()("help,h", "this help")("output,o", po::value(&out), "movie to write: .gif or .mp4")(
       "from", po::value(&from), "first time (tau; default: the first frame)")(
       "to", po::value(&to), "last time (tau; default: the last frame)")(
       "fps", po::value(&fps)->default_value(10.0), "frames per second")(
@@ -121,16 +123,17 @@ int cmd_movie(const std::vector<std::string>& args) {
   const auto parsed = parse_run_command(args, opts, run_path);
   if (!parsed) return 0;  // --help
   const po::variables_map& vm = *parsed;
-  if (out.empty()) throw sim::InputError("missing -o FILE.gif");
+  if (out.empty()) throw sim::InputError("missing -o FILE.gif or FILE.mp4");
   const std::string ext = extension_of(out);
-  if (ext == ".mp4") throw sim::InputError("-o " + out + ": mp4 is not written yet; make a .gif");
-  if (ext != ".gif") throw sim::InputError("-o " + out + ": the movie must end in .gif");
+  if (ext != ".gif" && ext != ".mp4") throw sim::InputError("-o " + out + ": the movie must end in .gif or .mp4");
+  const bool mp4 = ext == ".mp4";
   if (!(fps > 0.0 && fps <= 100.0)) throw sim::InputError("--fps must be in (0, 100]");
   if (every < 1) throw sim::InputError("--every must be >= 1");
   const ColourBy by = colour_by(colour);
   if (std::isnan(from) || std::isnan(to) || from > to) throw sim::InputError("--from must not be after --to");
   const bool force = vm.count("force") > 0;
   sim::check_output_path(out, force);
+  if (mp4) require_ffmpeg();  // before any drawing
   const sim::FrameReader run = open_run(run_path, "movie");
   std::vector<std::size_t> picked;
   for (std::size_t k = 0; k < run.frames(); ++k)
@@ -146,6 +149,23 @@ int cmd_movie(const std::vector<std::string>& args) {
   const PictureLayout layout = layout_for(run, frames, by);
   sim::AtomicFile file(out, force);
   ScratchDir scratch;
+  if (mp4) {  // one PNG per frame, then ffmpeg at the exact --fps
+    std::string script = "set terminal pngcairo enhanced font 'Sans,11' size " + std::to_string(layout.width) + "," +
+                         std::to_string(layout.height) + "\n";
+    for (std::size_t j = 0; j < frames.size(); ++j) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame%05zu.png", j);
+      script += "set output '" + scratch.path + name + "'\n" +
+                frame_commands(run, frames[j], layout, title_for(run_path, run, frames[j])) + "unset output\n";
+    }
+    run_gnuplot(script, scratch.path);
+    encode_mp4(scratch.path, fps, file.temp_path());
+    file.commit();
+    std::fprintf(stderr, "granflow movie: wrote %s (%zu frames, t = %s .. %s, %g frames per second, H.264)\n",
+                 out.c_str(), frames.size(), sim::format_number(frames.front().time).c_str(),
+                 sim::format_number(frames.back().time).c_str(), fps);
+    return 0;
+  }
   const int delay = std::max(1, static_cast<int>(std::lround(100.0 / fps)));  // GIF delays are in 1/100 s
   std::string script = "set terminal gif animate delay " + std::to_string(delay) + " loop 0 optimize size " +
                        std::to_string(layout.width) + "," + std::to_string(layout.height) + " font 'Sans,11'\n" +

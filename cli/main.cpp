@@ -24,7 +24,7 @@ const Command kCommands[] = {
     {"energy", "mean E at chosen times for run files: granflow energy RUN.h5 ... --at 10,100", granflow::cli::cmd_energy},
     {"export", "frames for ParaView, OVITO, VMD, ASE: granflow export RUN.h5 --format xdmf|lammps-dump|extxyz -o PATH", granflow::cli::cmd_export},
     {"snapshot", "the disks at one time, to scale: granflow snapshot RUN.h5 --t T -o FILE.png|svg", granflow::cli::cmd_snapshot},
-    {"movie", "the disks over time: granflow movie RUN.h5 -o FILE.gif [--from T --to T --fps N]", granflow::cli::cmd_movie},
+    {"movie", "the disks over time: granflow movie RUN.h5 -o FILE.gif|mp4 [--from T --to T --fps N]", granflow::cli::cmd_movie},
     {"accuracy", "error against cost per integrator and dt: granflow accuracy [--full] [--json] [--plots DIR] [--tolerance X]", granflow::cli::cmd_accuracy},
 #ifdef GRANFLOW_WITH_ANALYZE
     {"analyze", "summarise runs: granflow analyze RUN.h5 ... [--json] [--plots DIR] [--transient T]", granflow::cli::cmd_analyze},

@@ -15,7 +15,10 @@ PACKAGES=(g++ cmake make pkg-config git
   # The programs the exports are tested with (tests/export): ParaView's
   # pvpython, ASE, LAMMPS, and Pillow for the pictures. About 1.1 GB
   # installed, 195 MB to download.
-  paraview python3-paraview python3-ase lammps python3-pil)
+  paraview python3-paraview python3-ase lammps python3-pil
+  # granflow movie -o FILE.mp4 encodes with ffmpeg (and its test reads the
+  # movie back with ffprobe); .gif needs only gnuplot.
+  ffmpeg)
 PACKAGES+=("${GRANFLOW_EXTRA_PACKAGES[@]:-}")
 
 source "$ROOT/scripts/install_missing.sh"

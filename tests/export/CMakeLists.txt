@@ -43,3 +43,8 @@ set_tests_properties(export.reader.lammps_run_analyzed PROPERTIES SKIP_RETURN_CO
 add_test(NAME export.pictures
   COMMAND bash -c "command -v gnuplot >/dev/null && ${GRANFLOW_DEBIAN_PYTHON} -c 'import PIL' 2>/dev/null || { echo 'gnuplot or python3-pil missing (scripts/setup.sh installs them): not checked'; exit 77; }; w=$(mktemp -d) && ${GRANFLOW_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_pictures.py $<TARGET_FILE:granflow> $w; s=$?; rm -rf $w; exit $s")
 set_tests_properties(export.pictures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# granflow movie -o FILE.mp4: ffmpeg's H.264, read back by ffprobe (skipped without ffmpeg).
+add_test(NAME export.movie_mp4
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_mp4.sh $<TARGET_FILE:granflow>)
+set_tests_properties(export.movie_mp4 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -273,7 +273,7 @@ TEST(Pictures, BadRequestsAreRefusedBeforeAnyWork) {
       {"snapshot " + run + " --t 5 -o " + dir + "/a.jpg", "-o " + dir + "/a.jpg: the picture must end in .png or .svg"},
       {"snapshot " + run + " -o " + dir + "/a.png", "missing --t T (the time to draw)"},
       {"snapshot " + run + " --t 5 -o " + dir + "/none/a.png", "the folder '" + dir + "/none' does not exist"},
-      {"movie " + run + " -o " + dir + "/a.mp4", "mp4 is not written yet; make a .gif"},
+      {"movie " + run + " -o " + dir + "/a.avi", "-o " + dir + "/a.avi: the movie must end in .gif or .mp4"},
       {"snapshot " + run + " --t 5 --colour spin -o " + dir + "/a.png", "--colour 'spin': one of speed, vx, vy, omega"},
       {"movie " + run + " -o " + dir + "/a.gif --from 40 --to 50",
        "no snapshot frame between t = 40 and 50 (the run's frames span t = 0 .. 30)"},
@@ -292,6 +292,20 @@ TEST(Pictures, BadRequestsAreRefusedBeforeAnyWork) {
   EXPECT_EQ(test::granflow("snapshot " + run + " --t 5 --force -o " + dir + "/keep.png").code, 0);
   EXPECT_EQ(slurp(dir + "/keep.png").substr(1, 3), "PNG");
   EXPECT_FALSE(fs::exists(dir + "/keep.png.tmp"));
+}
+
+// Without ffmpeg an .mp4 is refused before any drawing, saying how to get one.
+TEST(Pictures, AnMp4WithoutFfmpegIsRefusedWithTheWayOut) {
+  const std::string dir = test::temp_dir("mp4-none");
+  const std::string run = run_to(dir, "a", "--set output.snapshot_every=5");
+  const auto r = test::granflow_shell("GRANFLOW_FFMPEG=/nonexistent/ffmpeg " + std::string(GRANFLOW_BIN) + " movie " +
+                                      run + " -o " + dir + "/a.mp4");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow movie: error: an .mp4 needs ffmpeg, which was not found (looked for "
+                      "'/nonexistent/ffmpeg'); install it (Debian: apt-get install ffmpeg), set GRANFLOW_FFMPEG, or "
+                      "make a .gif\n");
+  EXPECT_FALSE(fs::exists(dir + "/a.mp4"));
+  EXPECT_FALSE(fs::exists(dir + "/a.mp4.tmp"));
 }
 
 // Issue 12's small things: did-you-mean, a missing output folder, --help.
