@@ -117,15 +117,9 @@ int cmd_run(const std::vector<std::string>& args) {
   if (dt_check.verdict != sim::DtVerdict::ok && !resume && !silent)
     std::fprintf(stderr, "granflow run: warning: %s\n", dt_check.warning().c_str());
   // The whole run file is written afresh (a resume or an extension copies what it keeps): it must fit.
-  {
-    const sim::ProjectedSize size = sim::projected_size(scene);
-    const std::string folder = fs::path(out).parent_path().empty() ? "." : fs::path(out).parent_path().string();
-    const std::uint64_t free = sim::free_bytes(folder);
-    if (size.bytes > free)
-      throw sim::InputError("the run would write " + size.summary() + " into '" + folder + "', but only " +
-                            sim::bytes_text(free) + " are free there; raise output.snapshot_every or make room");
-    if (!quiet) std::fprintf(stderr, "granflow run: projected output %s\n", size.summary().c_str());
-  }
+  const sim::ProjectedSize size = sim::projected_size(scene);
+  sim::require_room(size, out);
+  if (!quiet) std::fprintf(stderr, "granflow run: projected output %s\n", size.summary().c_str());
   // A scene that starts from another run reads that file: in a child first, as every handed file.
   if (!scene.initial_from.empty())
     sim::probe_read(scene.initial_from, [&] {

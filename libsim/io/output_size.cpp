@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include "libsim/core/errors.hpp"
 
@@ -58,6 +59,15 @@ std::uint64_t free_bytes(const std::string& folder) {
   if (::statvfs(folder.c_str(), &fs) != 0)
     throw InputError("cannot ask the file system of '" + folder + "' for its free space: " + std::strerror(errno));
   return static_cast<std::uint64_t>(fs.f_bavail) * static_cast<std::uint64_t>(fs.f_frsize);
+}
+
+void require_room(const ProjectedSize& size, const std::string& path) {
+  const std::string parent = std::filesystem::path(path).parent_path().string();
+  const std::string folder = parent.empty() ? "." : parent;
+  const std::uint64_t free = free_bytes(folder);
+  if (size.bytes > free)
+    throw InputError("the run would write " + size.summary() + " into '" + folder + "', but only " + bytes_text(free) +
+                     " are free there; raise output.snapshot_every or make room");
 }
 
 std::string bytes_text(std::uint64_t bytes) {

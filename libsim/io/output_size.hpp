@@ -24,6 +24,10 @@ ProjectedSize projected_size(const Scene& sc);
 // a whole number >= 0 is an InputError naming the variable.
 std::uint64_t free_bytes(const std::string& folder);
 
+// Throws InputError with the projection and the free space when a run file
+// of `size` does not fit beside `path`.
+void require_room(const ProjectedSize& size, const std::string& path);
+
 // "12.3 MB", "640 kB", "17 B": decimal units, 3 significant digits.
 std::string bytes_text(std::uint64_t bytes);
 
