@@ -196,6 +196,13 @@ TEST(Signal, SigtermCheckpointsAndTheRunResumesToTheSameBits) {
     EXPECT_LT(step, 8000000);
     EXPECT_EQ(step % 4096, 0);  // where the run looks at the clock
   }
+  // Read while stopped, it is marked incomplete.
+  const auto e = test::granflow("energy " + out + ".partial --at 0");
+  EXPECT_EQ(e.code, 3) << e.output;
+  EXPECT_NE(e.output.find("granflow energy: note: '" + out + ".partial' is incomplete (still running, or killed)\n"),
+            std::string::npos)
+      << e.output;
+  EXPECT_NE(e.output.find("    status      INCOMPLETE\n"), std::string::npos) << e.output;
   const auto resumed = test::granflow("run --resume " + out + " -q");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_EQ(test::differing_datasets(dir + "/whole.h5", out), std::vector<std::string>{});
