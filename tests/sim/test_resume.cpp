@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "cli.hpp"
 #include "same_datasets.hpp"
@@ -169,6 +170,30 @@ TEST(Extend, RefusesWhatCannotBeExtended) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.output.rfind("granflow run: error: '" + dir + "/bad.h5' is a failed run (", 0), 0u) << r.output;
   EXPECT_NE(r.output.find("): it cannot be continued\n"), std::string::npos) << r.output;
+  // Stopped on its own [stop] condition: a longer run stops there too.
+  ASSERT_EQ(test::granflow("run --set scene.t_end=100 --set stop.mean_E_above=1 -q -o " + dir + "/stop.h5").code, 0);
+  r = test::granflow("run --resume " + dir + "/stop.h5 --set scene.t_end=200");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: '" + dir +
+                          "/stop.h5' stopped: mean E above stop.mean_E_above: a longer run stops there too; nothing "
+                          "to extend\n");
+  // A file without the engine state (as format 1.1 wrote them).
+  fs::copy_file(run, dir + "/old.h5");
+  {
+    sim::h5::Handle f = sim::h5::open_file_rw(dir + "/old.h5");
+    ASSERT_GE(H5Ldelete(f, "final_state/engine", H5P_DEFAULT), 0);
+  }
+  r = test::granflow("run --resume " + dir + "/old.h5 --set scene.t_end=20");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: '" + dir +
+                          "/old.h5' holds no final_state/engine (written by a granflow before run-file format 1.2, or "
+                          "not finished): it cannot be continued\n");
+  // Being run (or killed): resume that first.
+  std::ofstream(run + ".partial") << "";
+  r = test::granflow("run --resume " + run + " --set scene.t_end=20");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow run: error: '" + run + ".partial' exists: '" + run +
+                          "' is being run or was killed; resume it first (granflow run --resume " + run + ", no --set)\n");
 }
 
 // SIGTERM (and SIGINT) write a checkpoint before the run ends, with no
