@@ -121,6 +121,12 @@ TEST(Cli, ARunThatGoesBadStopsWithExit1AndLeavesAReadableFile) {
       << e.output;
   EXPECT_NE(e.output.find("# WARNING " + dir + "/bad.h5: FAILED RUN: " + d.failure), std::string::npos) << e.output;
   EXPECT_NE(e.output.find("    status          FAILED\n"), std::string::npos) << e.output;
+  // The exports and pictures say so too.
+  const auto x = test::granflow("export " + dir + "/bad.h5 --format extxyz -o " + dir + "/bad.extxyz");
+  EXPECT_NE(x.output.find("granflow export: note: '" + dir +
+                          "/bad.h5' is a failed run (see its attribute failure); its last frames may be bad\n"),
+            std::string::npos)
+      << x.output;
 }
 
 TEST(Cli, EnergyOfAGoodRunHasNoMarkAndExit0) {
