@@ -112,3 +112,16 @@ TEST(Thermo, BadValuesAreRefused) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.output, "granflow run: error: --thermo with --resume: the run keeps its own output.thermo_every\n");
 }
+
+// With free flights jumped (numerics.free_flight = jump) the clock stops at
+// every thermo row too: the rows fall on the cadence, none is skipped.
+TEST(Thermo, JumpsStopAtEveryRow) {
+  const std::string dir = test::temp_dir("thermojump");
+  const std::string out = dir + "/j.h5";
+  const auto r = test::granflow("run --set scene.t_end=40 --set numerics.free_flight=jump --set output.energy_every=7 "
+                                "--set output.snapshot_every=0 --thermo 2.5 -q -o " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto steps = int_column(out, "thermo/step");
+  ASSERT_EQ(steps.size(), 17u);  // t = 0, 2.5, .., 40
+  for (std::size_t k = 0; k < steps.size(); ++k) EXPECT_EQ(steps[k], static_cast<std::int64_t>(k) * 25000);
+}
