@@ -286,3 +286,15 @@ TEST(InitialFrom, ANewSceneStartsFromARunsFinalState) {
   EXPECT_NE(r.output.find(dir + "/none.h5' does not exist"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir + "/x.h5"));
 }
+
+// The same with free-flight jumps (numerics.free_flight = jump): the engine
+// state at the end carries the free-flight schedule too, or the bits differ.
+TEST(Extend, WithFreeFlightJumpsToo) {
+  const std::string dir = test::temp_dir("extendjump");
+  const std::string scene = kExtendScene + " --set numerics.free_flight=jump --set scene.rho=0.3";
+  ASSERT_EQ(test::granflow("run " + scene + " --set scene.t_end=300 -o " + dir + "/long.h5").code, 0);
+  ASSERT_EQ(test::granflow("run " + scene + " --set scene.t_end=151.3 -o " + dir + "/ext.h5").code, 0);
+  const auto e = test::granflow("run --resume " + dir + "/ext.h5 --set scene.t_end=300 -q");
+  ASSERT_EQ(e.code, 0) << e.output;
+  EXPECT_EQ(test::differing_datasets(dir + "/long.h5", dir + "/ext.h5"), std::vector<std::string>{});
+}
