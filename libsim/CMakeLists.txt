@@ -14,6 +14,7 @@ add_library(granflow_sim
   run/run.cpp
   run/throughput.cpp
   study/accuracy.cpp
+  observe/thermo.cpp
   io/h5.cpp
   io/h5_rows.cpp
   io/lammps_dump.cpp
@@ -24,6 +25,9 @@ add_library(granflow_sim
   io/frames.cpp
   io/run_file.cpp
   io/checkpoint.cpp
+  io/continuation.cpp
+  io/initial_from.cpp
+  io/output_size.cpp
   io/probe.cpp)
 add_library(granflow::sim ALIAS granflow_sim)
 set_target_properties(granflow_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME granflow_sim)

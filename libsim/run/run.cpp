@@ -265,6 +265,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   const std::int64_t e_every = scene_.every_steps(scene_.energy_every);
   const std::int64_t s_every = scene_.snapshot_every > 0 ? scene_.every_steps(scene_.snapshot_every) : 0;
   const std::int64_t c_every = scene_.checkpoint_every > 0 ? scene_.every_steps(scene_.checkpoint_every) : 0;
+  const std::int64_t t_every = scene_.thermo_every > 0 ? scene_.every_steps(scene_.thermo_every) : 0;
   constexpr std::int64_t kHealthEvery = 1000;
   const std::int64_t below_from = std::llround(scene_.stop_below_after / scene_.dt);
   const double wall_every = scene_.checkpoint_wall;
@@ -273,6 +274,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   if (state_.step == 0) {
     energy_.record(state(), 0.0);
     if (sink && s_every) sink->snapshot(state(), 0.0);
+    if (sink && t_every) sink->sample(state(), 0.0);
   }
   end_ = RunEnd::running;
   // The next step at which something is due: a jump of the clock stops there.
@@ -281,8 +283,9 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
   };
   while (state_.step < total) {
     const std::int64_t before = state_.step;
-    const std::int64_t limit = std::min({total, next_multiple(before, e_every), next_multiple(before, s_every),
-                                         next_multiple(before, c_every), next_multiple(before, kHealthEvery)});
+    const std::int64_t limit =
+        std::min({total, next_multiple(before, e_every), next_multiple(before, s_every), next_multiple(before, c_every),
+                  next_multiple(before, kHealthEvery), next_multiple(before, t_every)});
     step_to(limit);
     const std::int64_t s = state_.step;
     if (s / kHealthEvery != before / kHealthEvery || s == total) check_health();
@@ -293,6 +296,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
       if (scene_.stop_mean_E_below > 0.0 && s >= below_from && E < scene_.stop_mean_E_below) end_ = RunEnd::stopped_below;
     }
     if (sink && s_every && s % s_every == 0) sink->snapshot(state(), time());
+    if (sink && t_every && s % t_every == 0) sink->sample(state(), time());
     if (end_ != RunEnd::running) break;
     bool checkpoint_now = sink && c_every && s % c_every == 0;
     if ((s >> 12) != (before >> 12)) {  // the clock is read every 4096 steps only

@@ -198,6 +198,16 @@ const Keyword kKeywords[] = {
        else bad(w, v, "must be paper or list");
      },
      [](const Scene& s) { return std::string(s.layout == Layout::paper ? "paper" : "list"); }},
+    {"initial", "from", "",
+     "a finished run file: start from its final positions, velocities and spins (same n; x scaled to this L)",
+     [](Scene& s, std::string_view v, const std::string& w) {
+       // Absolute: the scene text in the run file must still name it when resumed from elsewhere.
+       const auto t = trim(v);
+       for (unsigned char ch : t)  // scene_text() must read back, as for the name
+         if (ch == '#' || ch < 32 || ch == 127) bad(w, v, "a path cannot hold '#' or control characters here");
+       s.initial_from = t.empty() ? std::string() : std::filesystem::absolute(std::string(t)).lexically_normal().string();
+     },
+     [](const Scene& s) { return s.initial_from; }},
     {"initial", "u0", "0", "paper layout: initial x velocity of every disk", GF_REAL(u0)},
     {"initial", "v0", "0", "paper layout: initial y velocity of every disk", GF_REAL(v0)},
     {"initial", "omega0", "0", "paper layout: initial spin of every disk", GF_REAL(omega0)},
@@ -233,6 +243,9 @@ const Keyword kKeywords[] = {
     {"output", "snapshot_every", "10", "interval in time of snapshots of all disks (0: none)", GF_REAL(snapshot_every)},
     {"output", "checkpoint_every", "0", "interval in simulated time of checkpoints (0: none)", GF_REAL(checkpoint_every)},
     {"output", "checkpoint_wall", "60", "wall-clock seconds between checkpoints (0: none)", GF_REAL(checkpoint_wall)},
+    {"output", "thermo_every", "0",
+     "interval in time of thermo rows (t, mean E, mean velocity, granular temperature, contacts) in thermo/ (0: none)",
+     GF_REAL(thermo_every)},
     {"stop", "mean_E_above", "0", "stop the run when mean E exceeds this (0: never)", GF_REAL(stop_mean_E_above)},
     {"stop", "mean_E_below", "0", "stop the run when mean E falls below this (0: never)", GF_REAL(stop_mean_E_below)},
     {"stop", "below_after", "10", "the mean_E_below test applies from this time on", GF_REAL(stop_below_after)},
@@ -403,12 +416,19 @@ void validate(Scene& s) {
   require(s.snapshot_every >= 0.0, "output.snapshot_every", v(s.snapshot_every), "must be >= 0");
   require(s.checkpoint_every >= 0.0, "output.checkpoint_every", v(s.checkpoint_every), "must be >= 0");
   require(s.checkpoint_wall >= 0.0, "output.checkpoint_wall", v(s.checkpoint_wall), "must be >= 0");
+  require(s.thermo_every >= 0.0, "output.thermo_every", v(s.thermo_every), "must be >= 0");
   require(s.stop_mean_E_above >= 0.0, "stop.mean_E_above", v(s.stop_mean_E_above), "must be >= 0");
   require(s.stop_mean_E_below >= 0.0, "stop.mean_E_below", v(s.stop_mean_E_below), "must be >= 0");
   const double fx = s.flux_plane();
   require(fx >= 0.0 && fx < L, "output.flux_x", v(fx), "must be in [0, L) with L = " + v(L));
   for (std::int64_t p : s.track)
     require(p >= 1 && p <= s.n, "output.track", std::to_string(p), "no such particle (1 to n = " + std::to_string(s.n) + ")");
+  if (!s.initial_from.empty()) {
+    require(s.layout == Layout::paper, "initial.from", s.initial_from,
+            "contradicts initial.layout = list (the disks come from the run); give one of them");
+    require(s.u0 == 0.0 && s.v0 == 0.0 && s.omega0 == 0.0, "initial.from", s.initial_from,
+            "contradicts initial.u0, v0 or omega0 (the velocities come from the run); give one of them");
+  }
   if (s.layout == Layout::list) {
     const std::size_t n = static_cast<std::size_t>(s.n);
     auto check_len = [&](const std::vector<double>& l, const char* key, bool optional) {

@@ -51,6 +51,7 @@ struct Scene {
   Layout layout = Layout::paper;
   double u0 = 0.0, v0 = 0.0, omega0 = 0.0;        // paper layout: the same velocity for every disk
   std::vector<double> list_x, list_y, list_u, list_v, list_omega;  // list layout, one entry per disk
+  std::string initial_from;  // a finished run file whose final state starts this scene (absolute path); empty: none
   // [output]
   double energy_every = 1.0;
   std::vector<std::int64_t> track{1};  // paper's particle numbers, 1-based
@@ -58,6 +59,7 @@ struct Scene {
   double snapshot_every = 10.0;        // 0: none
   double checkpoint_every = 0.0;       // simulated time; 0: none
   double checkpoint_wall = 60.0;       // wall-clock seconds; 0: none
+  double thermo_every = 0.0;           // interval in time of the thermo rows (observe/thermo.hpp); 0: none
   // [stop]
   double stop_mean_E_above = 0.0;  // 0: off. The phase diagram's "accelerated" (500)
   double stop_mean_E_below = 0.0;  // 0: off. Its "static" threshold

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -102,7 +103,7 @@ TEST(Cli, AnExistingResultIsNeverOverwrittenWithoutForce) {
 TEST(Cli, ARunThatGoesBadStopsWithExit1AndLeavesAReadableFile) {
   // dt far above the contact's stability limit: the first hard contact explodes.
   const std::string dir = test::temp_dir("clibad");
-  const auto r = test::granflow("run --set scene.dt=0.02 --set scene.t_end=50 -q --force -o " + dir + "/bad.h5");
+  const auto r = test::granflow("run --set scene.dt=0.02 --set scene.t_end=50 -q --allow-unstable-dt -o " + dir + "/bad.h5");
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("granflow run: the run went bad:"), std::string::npos) << r.output;
   const sim::RunData d = sim::read_run_file(dir + "/bad.h5");
@@ -110,6 +111,31 @@ TEST(Cli, ARunThatGoesBadStopsWithExit1AndLeavesAReadableFile) {
   EXPECT_EQ(d.end, "failed");
   EXPECT_FALSE(d.failure.empty());
   EXPECT_FALSE(d.mean_E.empty());
+
+  // Read back, it is marked: in the table, on stderr, and by exit 3.
+  const auto e = test::granflow("energy " + dir + "/bad.h5 --at 0");
+  EXPECT_EQ(e.code, 3) << e.output;
+  EXPECT_NE(e.output.find("granflow energy: note: '" + dir +
+                          "/bad.h5' is a failed run (see its attribute failure); its last frames may be bad\n"),
+            std::string::npos)
+      << e.output;
+  EXPECT_NE(e.output.find("# WARNING " + dir + "/bad.h5: FAILED RUN: " + d.failure), std::string::npos) << e.output;
+  EXPECT_NE(e.output.find("    status          FAILED\n"), std::string::npos) << e.output;
+  // The exports and pictures say so too.
+  const auto x = test::granflow("export " + dir + "/bad.h5 --format extxyz -o " + dir + "/bad.extxyz");
+  EXPECT_NE(x.output.find("granflow export: note: '" + dir +
+                          "/bad.h5' is a failed run (see its attribute failure); its last frames may be bad\n"),
+            std::string::npos)
+      << x.output;
+}
+
+TEST(Cli, EnergyOfAGoodRunHasNoMarkAndExit0) {
+  const std::string dir = test::temp_dir("cligood");
+  ASSERT_EQ(test::granflow("run --set scene.t_end=0.1 -q -o " + dir + "/good.h5").code, 0);
+  const auto e = test::granflow("energy " + dir + "/good.h5 --at 0");
+  EXPECT_EQ(e.code, 0) << e.output;
+  EXPECT_EQ(e.output.find("WARNING"), std::string::npos) << e.output;
+  EXPECT_EQ(e.output.find("status"), std::string::npos) << e.output;
 }
 
 TEST(Cli, ShippedScenesAllLoad) {
@@ -122,4 +148,53 @@ TEST(Cli, ShippedScenesAllLoad) {
     EXPECT_EQ(r.code, 0) << f.path() << r.output;
   }
   EXPECT_GE(count, 10);
+}
+
+TEST(Cli, QuietKeepsTheOneLineSummarySilentPrintsNothing) {
+  const std::string dir = test::temp_dir("cliquiet");
+  const auto q = test::granflow("run --set scene.t_end=0.1 -q -o " + dir + "/q.h5");
+  ASSERT_EQ(q.code, 0) << q.output;
+  EXPECT_EQ(q.output.rfind("granflow run: completed at t = 0.1 after ", 0), 0u) << q.output;
+  EXPECT_EQ(q.output.substr(q.output.size() - std::string("; wrote " + dir + "/q.h5\n").size()),
+            "; wrote " + dir + "/q.h5\n");
+  EXPECT_EQ(std::count(q.output.begin(), q.output.end(), '\n'), 1) << q.output;
+  const auto s = test::granflow("run --set scene.t_end=0.1 --silent -o " + dir + "/s.h5");
+  EXPECT_EQ(s.code, 0);
+  EXPECT_EQ(s.output, "");
+  EXPECT_TRUE(sim::read_run_file(dir + "/s.h5").completed);
+}
+
+// Before a run starts: its projected size, and a refusal with the figure and
+// the free space when it does not fit (GRANFLOW_FREE_BYTES stands in for the disk).
+TEST(Cli, TheProjectedSizeIsShownAndARunThatDoesNotFitIsRefused) {
+  const std::string dir = test::temp_dir("clisize");
+  const std::string scene = "--set scene.t_end=100 --set output.snapshot_every=0.1";
+  const auto shown = test::granflow("run " + scene + " -o " + dir + "/a.h5");
+  ASSERT_EQ(shown.code, 0) << shown.output;
+  const std::string line = "granflow run: projected output about 1.41 MB (1001 frames of 20 disks, 102 mean-E samples; "
+                           "+ 21 B per crossing of x_f)\n";
+  EXPECT_NE(shown.output.find(line), std::string::npos) << shown.output;
+  // The projection is the file within 5% here (1001 frames: the data dominate).
+  const double actual = static_cast<double>(fs::file_size(dir + "/a.h5"));
+  EXPECT_NEAR(actual / 1.41e6, 1.0, 0.05) << actual;
+
+  const auto refused = test::granflow_shell("GRANFLOW_FREE_BYTES=1000000 " + std::string(GRANFLOW_BIN) + " run " + scene +
+                                            " -o " + dir + "/b.h5");
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_EQ(refused.output, "granflow run: error: the run would write about 1.41 MB (1001 frames of 20 disks, 102 "
+                            "mean-E samples; + 21 B per crossing of x_f) into '" + dir +
+                                "', but only 1 MB are free there; raise output.snapshot_every or make room\n");
+  EXPECT_FALSE(fs::exists(dir + "/b.h5.partial"));
+  // The case: fig4 with a snapshot every 0.001 for 10 time units, refused on a disk of 100 MB.
+  const auto fig4 = test::granflow_shell("GRANFLOW_FREE_BYTES=100000000 " + std::string(GRANFLOW_BIN) + " run " +
+                                         std::string(GRANFLOW_SOURCE_DIR) +
+                                         "/datasets/scenes/fig4.ini --set output.snapshot_every=0.001 --set "
+                                         "scene.t_end=10 -o " + dir + "/c.h5");
+  EXPECT_EQ(fig4.code, 2);
+  EXPECT_NE(fig4.output.find("the run would write about 562 MB (10001 frames of 1000 disks"), std::string::npos)
+      << fig4.output;
+  const auto bad = test::granflow_shell("GRANFLOW_FREE_BYTES=lots " + std::string(GRANFLOW_BIN) + " run " + scene +
+                                        " -o " + dir + "/d.h5");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.output, "granflow run: error: GRANFLOW_FREE_BYTES = 'lots' is not a whole number of bytes >= 0\n");
 }
