@@ -126,7 +126,8 @@ int cmd_run(const std::vector<std::string>& args) {
       sim::State start;
       sim::place_initial(scene, start);
     });
-  sim::Run run(scene);
+  // The bound was checked above (with its flag and its warning); resumed runs were accepted when they started.
+  sim::Run run(scene, sim::DtPolicy::allow);
   if (extend) {
     restore_checkpoint_safely(source, run, sim::kEngineGroup);
     check_resume_frames_safely(source, scene, from->frames);

@@ -7,6 +7,7 @@
 
 #include "libsim/core/errors.hpp"
 #include "libsim/forces/gravity_term.hpp"
+#include "libsim/integrate/stability.hpp"
 #include "libsim/scene/initial.hpp"
 
 namespace granflow::sim {
@@ -22,7 +23,11 @@ std::string_view to_string(RunEnd e) {
   return "?";
 }
 
-Run::Run(const Scene& scene) : scene_(scene) {
+Run::Run(const Scene& scene, DtPolicy dt_policy) : scene_(scene) {
+  if (dt_policy == DtPolicy::refuse) {
+    const DtCheck check = check_dt(scene_);
+    if (check.verdict == DtVerdict::unstable) throw InputError(check.refusal());
+  }
   place_initial(scene_, state_);
   const std::size_t n = state_.size();
   accel_.resize(n, state_.has_spin());
@@ -261,6 +266,13 @@ void Run::check_health() {
 }
 
 RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
+  if (!sink) return run(std::span<RunSink* const>{}, progress);
+  RunSink* const one[] = {sink};
+  return run(std::span<RunSink* const>(one), progress);
+}
+
+RunEnd Run::run(std::span<RunSink* const> sinks, const std::function<void(double)>& progress) {
+  const bool sink = !sinks.empty();
   const std::int64_t total = scene_.total_steps();
   const std::int64_t e_every = scene_.every_steps(scene_.energy_every);
   const std::int64_t s_every = scene_.snapshot_every > 0 ? scene_.every_steps(scene_.snapshot_every) : 0;
@@ -273,8 +285,10 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
 
   if (state_.step == 0) {
     energy_.record(state(), 0.0);
-    if (sink && s_every) sink->snapshot(state(), 0.0);
-    if (sink && t_every) sink->sample(state(), 0.0);
+    for (RunSink* k : sinks) {
+      if (s_every) k->snapshot(state(), 0.0);
+      if (t_every) k->sample(state(), 0.0);
+    }
   }
   end_ = RunEnd::running;
   // The next step at which something is due: a jump of the clock stops there.
@@ -295,8 +309,10 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
       if (scene_.stop_mean_E_above > 0.0 && E > scene_.stop_mean_E_above) end_ = RunEnd::stopped_above;
       if (scene_.stop_mean_E_below > 0.0 && s >= below_from && E < scene_.stop_mean_E_below) end_ = RunEnd::stopped_below;
     }
-    if (sink && s_every && s % s_every == 0) sink->snapshot(state(), time());
-    if (sink && t_every && s % t_every == 0) sink->sample(state(), time());
+    for (RunSink* k : sinks) {
+      if (s_every && s % s_every == 0) k->snapshot(state(), time());
+      if (t_every && s % t_every == 0) k->sample(state(), time());
+    }
     if (end_ != RunEnd::running) break;
     bool checkpoint_now = sink && c_every && s % c_every == 0;
     if ((s >> 12) != (before >> 12)) {  // the clock is read every 4096 steps only
@@ -309,7 +325,7 @@ RunEnd Run::run(RunSink* sink, const std::function<void(double)>& progress) {
         checkpoint_now = true;
     }
     if (checkpoint_now) {
-      sink->checkpoint();
+      for (RunSink* k : sinks) k->checkpoint();
       last_checkpoint = std::chrono::steady_clock::now();
     }
   }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,14 +35,23 @@ class RunSink {
   virtual void sample(const State&, double /*time*/) {}
 };
 
+// What composing a run does with a dt beyond the integrator's stability bound
+// (integrate/stability.hpp): refuse it (the default, for the CLI, the studies
+// and library users alike), or run it (granflow run --allow-unstable-dt, and
+// the tests that show what happens there).
+enum class DtPolicy { refuse, allow };
+
 class Run {
  public:
-  explicit Run(const Scene& scene);
+  explicit Run(const Scene& scene, DtPolicy dt_policy = DtPolicy::refuse);
 
   // Advances to the scene's t_end or until a stop condition; returns why it ended.
   // progress(fraction) is called about twice a second. Throws RunFailure when
   // the run goes bad (NaN, an overlap beyond d/2), after recording `failure()`.
   RunEnd run(RunSink* sink = nullptr, const std::function<void(double)>& progress = {});
+  // The same with several sinks at once (a file writer and a study's own
+  // observer, say), called in the order given.
+  RunEnd run(std::span<RunSink* const> sinks, const std::function<void(double)>& progress = {});
   // Exactly k steps with no observers but the crossings (benchmarks, tests).
   void advance(std::int64_t k);
   void step();

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "cli.hpp"
+#include "libsim/core/errors.hpp"
 #include "libsim/contact/normal.hpp"
 #include "libsim/contact/tangential.hpp"
 #include "libsim/core/format.hpp"
@@ -179,7 +180,7 @@ double disk_on_top(const std::string& integrator, bool tangential, double dt) {
     sets.push_back("initial.y=" + exact(1.0 - eq - 1e-9));
     sets.push_back("effects.friction=off");
   }
-  sim::Run run(test::scene(sets));
+  sim::Run run(test::scene(sets), sim::DtPolicy::allow);  // beyond the bound on purpose
   const auto& s = run.state();
   // At most t = 6, before rolling off the top matters (e^{0.8 t} = 120).
   const int steps = std::min(2000, static_cast<int>(6.0 / dt));
@@ -299,4 +300,20 @@ TEST(DtCheck, GranflowRunWarnsRefusesAndForces) {
             std::string::npos)
       << forced.output;
   EXPECT_NE(forced.code, 2) << forced.output;
+}
+
+// The bound is checked where a run is composed, so studies and library users
+// get the refusal that `granflow run` gives, with the same message.
+TEST(DtCheck, ComposingARunBeyondTheBoundIsRefused) {
+  const sim::Scene scene = test::scene({"scene.dt=0.01"});
+  const sim::DtCheck check = sim::check_dt(scene);
+  ASSERT_EQ(check.verdict, sim::DtVerdict::unstable);
+  try {
+    sim::Run run(scene);
+    FAIL() << "composed";
+  } catch (const sim::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), check.refusal());
+  }
+  sim::Run forced(scene, sim::DtPolicy::allow);  // asked for explicitly: composed
+  EXPECT_EQ(forced.scene().dt, 0.01);
 }
