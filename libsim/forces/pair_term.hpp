@@ -3,6 +3,8 @@
 // cost a subtraction, a min-image fold and a compare: no square root.
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 #include "libsim/contact/law.hpp"
 #include "libsim/forces/force_term.hpp"
@@ -10,25 +12,61 @@
 
 namespace granflow::sim {
 
+// The tangential history of the listed pairs, one entry per list entry: u_t and
+// the step it was last touched. The pair term owns it; the list tells it at
+// each rebuild which pairs carry on.
+struct PairHistory final : PairStore {
+  std::vector<double> u_t;
+  std::vector<std::int64_t> last;  // -2: never touched
+  void carry(const std::vector<std::int64_t>& from) override {
+    spare_u_.assign(from.size(), 0.0);
+    spare_last_.assign(from.size(), -2);
+    for (std::size_t e = 0; e < from.size(); ++e)
+      if (from[e] >= 0) {
+        spare_u_[e] = u_t[static_cast<std::size_t>(from[e])];
+        spare_last_[e] = last[static_cast<std::size_t>(from[e])];
+      }
+    u_t.swap(spare_u_);  // a warm rebuild allocates nothing
+    last.swap(spare_last_);
+  }
+
+ private:
+  std::vector<double> spare_u_;
+  std::vector<std::int64_t> spare_last_;
+};
+struct NoPairHistory {};  // a law without history (frictionless) keeps nothing per pair
+
 template <class Law>
 class PairTerm final : public ForceTerm {
  public:
-  PairTerm(const Law& law, double L, double skin) : law_(law), list_(L, skin, Law::kHistory) {}
+  PairTerm(const Law& law, double L, double skin) : law_(law), list_(L, skin) {
+    if constexpr (Law::kHistory) list_.attach(&history_);
+  }
+  PairTerm(const PairTerm&) = delete;  // the list points at history_
+  PairTerm& operator=(const PairTerm&) = delete;
   std::string name() const override { return "pairs(" + Law::name() + ")"; }
   const ContactStats& stats() const override { return stats_; }
   void reset_stats() override { stats_.reset(); }
   void save_history() override {
-    saved_u_ = list_.u_t();
-    saved_last_ = list_.last_touch();
+    if constexpr (Law::kHistory) {
+      saved_u_ = history_.u_t;
+      saved_last_ = history_.last;
+    }
   }
   void restore_history() override {
-    list_.u_t() = saved_u_;
-    list_.last_touch() = saved_last_;
+    if constexpr (Law::kHistory) {
+      history_.u_t = saved_u_;
+      history_.last = saved_last_;
+    }
   }
   PairList& list() { return list_; }
   void set_stats(const ContactStats& s) override { stats_ = s; }
   void collect_arrays(std::vector<NamedArray>& out, const std::string& prefix) override {
     list_.collect_arrays(out, prefix);
+    if constexpr (Law::kHistory) {
+      out.push_back({prefix + "u_t", &history_.u_t});
+      out.push_back({prefix + "last_touch", &history_.last});
+    }
   }
   std::int64_t counter() const override { return list_.builds(); }
   void set_counter(std::int64_t c) override { list_.set_builds(c); }
@@ -53,8 +91,12 @@ class PairTerm final : public ForceTerm {
       r2[e] = rx * rx + ry * ry;
     }
     // Pass 2: the touching pairs, in list order (so the sums have a fixed order).
-    [[maybe_unused]] double* u_t = list_.u_t().data();
-    [[maybe_unused]] std::int64_t* last = list_.last_touch().data();
+    [[maybe_unused]] double* u_t = nullptr;
+    [[maybe_unused]] std::int64_t* last = nullptr;
+    if constexpr (Law::kHistory) {
+      u_t = history_.u_t.data();
+      last = history_.last.data();
+    }
     double max_overlap = stats_.max_overlap;
     std::int64_t contacts = 0;
     for (std::size_t e = 0; e < pairs; ++e) {
@@ -98,8 +140,12 @@ class PairTerm final : public ForceTerm {
     const std::uint32_t* __restrict nbr = list_.neighbour().data();
     const double* __restrict x = s.x.data();
     const double* __restrict y = s.y.data();
-    [[maybe_unused]] double* u_t = list_.u_t().data();
-    [[maybe_unused]] std::int64_t* last = list_.last_touch().data();
+    [[maybe_unused]] double* u_t = nullptr;
+    [[maybe_unused]] std::int64_t* last = nullptr;
+    if constexpr (Law::kHistory) {
+      u_t = history_.u_t.data();
+      last = history_.last.data();
+    }
     double max_overlap = stats_.max_overlap;
     std::int64_t contacts = 0;
     if (list_.rows() != s.size()) return;  // no list yet: only before the first build
@@ -143,7 +189,8 @@ class PairTerm final : public ForceTerm {
 
  private:
   Law law_;
-  PairList list_;
+  [[no_unique_address]] std::conditional_t<Law::kHistory, PairHistory, NoPairHistory> history_;
+  PairList list_;  // after history_: it holds a pointer to it
   ContactStats stats_;
   std::vector<double> saved_u_;
   std::vector<std::int64_t> saved_last_;

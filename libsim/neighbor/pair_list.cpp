@@ -6,8 +6,7 @@
 
 namespace granflow::sim {
 
-PairList::PairList(double L, double skin, bool history)
-    : L_(L), skin_(skin), cutoff_(1.0 + skin), history_(history) {
+PairList::PairList(double L, double skin) : L_(L), skin_(skin), cutoff_(1.0 + skin) {
   columns_ = static_cast<int>(std::floor(L_ / cutoff_));
   // With fewer than three columns "the next column" would also be the previous
   // one and pairs would be found twice: use one column and min-image pairs.
@@ -88,7 +87,7 @@ void PairList::build(const State& s) {
   }
   std::sort(pairs_.begin(), pairs_.end());
 
-  // 4. CSR rows; carry each surviving pair's history (both lists sorted by j).
+  // 4. CSR rows; tell the stores which pairs survive (both lists sorted by j).
   // The new list is built in the spare buffers and swapped in, so a warm
   // rebuild allocates nothing.
   std::vector<std::uint32_t>& row_start = spare_row_start_;
@@ -104,25 +103,19 @@ void PairList::build(const State& s) {
     owner[e] = static_cast<std::uint32_t>(pairs_[e] >> 32);
   }
 
-  if (history_) {
-    std::vector<double>& u_t = spare_u_t_;
-    std::vector<std::int64_t>& last = spare_last_;
-    u_t.assign(neighbour.size(), 0.0);
-    last.assign(neighbour.size(), -2);
+  if (!stores_.empty()) {
+    // Which old entry each new one continues (both lists sorted by j in each row).
+    from_.assign(neighbour.size(), -1);
     if (row_start_.size() == n + 1) {
       for (std::size_t i = 0; i < n; ++i) {
         std::uint32_t eo = row_start_[i], eo_end = row_start_[i + 1];
         for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e) {
           while (eo < eo_end && neighbour_[eo] < neighbour[e]) ++eo;
-          if (eo < eo_end && neighbour_[eo] == neighbour[e]) {
-            u_t[e] = u_t_[eo];
-            last[e] = last_touch_[eo];
-          }
+          if (eo < eo_end && neighbour_[eo] == neighbour[e]) from_[e] = eo;
         }
       }
     }
-    u_t_.swap(u_t);
-    last_touch_.swap(last);
+    for (PairStore* store : stores_) store->carry(from_);
   }
   row_start_.swap(row_start);
   neighbour_.swap(neighbour);

@@ -9,9 +9,11 @@
 // and the cost is linear in n up to the per-column sort.
 //
 // Each pair (i < j) is stored once under i, rows in increasing j, so the pair
-// loop visits contacts in a fixed order and sums forces in that order. When the
-// law keeps a tangential history, each entry carries u_t and the step it was
-// last touched; a rebuild carries both over for pairs that stay in the list.
+// loop visits contacts in a fixed order and sums forces in that order. Data kept
+// per pair (a law's tangential history) belongs to whoever keeps it (a
+// PairStore, the pair term); the list only tells each attached store, at every
+// rebuild, which old entry each new one continues, so pairs that stay in the
+// list keep their data.
 #include <cstdint>
 #include <vector>
 
@@ -20,9 +22,19 @@
 
 namespace granflow::sim {
 
+// Per-pair data that follows the pairs through a rebuild.
+class PairStore {
+ public:
+  virtual ~PairStore() = default;
+  // from[e]: the old entry the new entry e continues, -1 for a new pair.
+  virtual void carry(const std::vector<std::int64_t>& from) = 0;
+};
+
 class PairList {
  public:
-  PairList(double L, double skin, bool history);
+  PairList(double L, double skin);
+  // The store is told of every rebuild from now on (it must outlive the list's use).
+  void attach(PairStore* store) { stores_.push_back(store); }
 
   bool needs_rebuild(const State& s) const;
   void build(const State& s);
@@ -31,11 +43,7 @@ class PairList {
   const std::vector<std::uint32_t>& row_start() const { return row_start_; }
   const std::vector<std::uint32_t>& neighbour() const { return neighbour_; }
   const std::vector<std::uint32_t>& owner() const { return owner_; }  // i of each entry
-  std::vector<double>& u_t() { return u_t_; }
-  std::vector<std::int64_t>& last_touch() { return last_touch_; }
-  const std::vector<double>& u_t() const { return u_t_; }
-  const std::vector<std::int64_t>& last_touch() const { return last_touch_; }
-  bool keeps_history() const { return history_; }
+  std::size_t stores() const { return stores_.size(); }
   std::int64_t builds() const { return builds_; }
   double L() const { return L_; }
   double skin() const { return skin_; }
@@ -44,34 +52,27 @@ class PairList {
   const std::vector<double>& x_ref() const { return x_ref_; }
   const std::vector<double>& y_ref() const { return y_ref_; }
 
-  // Checkpoint support: the list, its histories and the positions of the last build.
+  // Checkpoint support: the list and the positions of the last build.
   void collect_arrays(std::vector<NamedArray>& out, const std::string& prefix) {
     out.push_back({prefix + "row_start", &row_start_});
     out.push_back({prefix + "neighbour", &neighbour_});
     out.push_back({prefix + "owner", &owner_});
     out.push_back({prefix + "x_ref", &x_ref_});
     out.push_back({prefix + "y_ref", &y_ref_});
-    if (history_) {
-      out.push_back({prefix + "u_t", &u_t_});
-      out.push_back({prefix + "last_touch", &last_touch_});
-    }
   }
   void set_builds(std::int64_t b) { builds_ = b; }
 
  private:
   double L_, skin_, cutoff_;
   int columns_;
-  bool history_;
   std::int64_t builds_ = 0;
   std::vector<std::uint32_t> row_start_, neighbour_, owner_;
-  std::vector<double> u_t_;
-  std::vector<std::int64_t> last_touch_;
+  std::vector<PairStore*> stores_;
+  std::vector<std::int64_t> from_;  // scratch: what build() tells the stores
   std::vector<double> x_ref_, y_ref_;
   // Scratch kept between builds so a rebuild allocates nothing once warm.
   std::vector<std::uint32_t> column_start_, order_, fill_;
   std::vector<std::uint32_t> spare_row_start_, spare_neighbour_, spare_owner_;
-  std::vector<double> spare_u_t_;
-  std::vector<std::int64_t> spare_last_;
   std::vector<double> column_y_;
   std::vector<std::uint64_t> pairs_;
 };

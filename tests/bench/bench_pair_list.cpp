@@ -26,7 +26,7 @@ sim::State dilute_layer(std::size_t n, double leap_fraction) {
 void PairListBuild(benchmark::State& st) {
   const auto n = static_cast<std::size_t>(st.range(0));
   const sim::State s = dilute_layer(n, static_cast<double>(st.range(1)) / 100.0);
-  sim::PairList list(static_cast<double>(n), 0.3, true);
+  sim::PairList list(static_cast<double>(n), 0.3);
   for (auto _ : st) {
     list.build(s);
     benchmark::DoNotOptimize(list.neighbour().data());

@@ -14,15 +14,25 @@ TEST(Effects, SingleParticleSceneDoesNoPairSearch) {
   EXPECT_NE(run.composition().base, nullptr);
 }
 
+namespace {
+// The pair term's checkpointed arrays: the list's, then the history it owns.
+std::string pair_array_names(sim::Run& run) {
+  std::string out;
+  for (const auto& a : run.checkpoint_arrays())
+    if (a.name.starts_with("pairs/")) out += (out.empty() ? "" : " ") + a.name;
+  return out;
+}
+}  // namespace
+
 TEST(Effects, FrictionlessSceneKeepsNoHistoryAndNoSpin) {
   sim::Run run(test::scene({"effects.friction=off", "scene.t_end=5"}));
   EXPECT_FALSE(run.state().has_spin());
   EXPECT_TRUE(run.state().omega.empty());
   EXPECT_TRUE(run.accel().alpha.empty());
   ASSERT_NE(run.composition().pair_list, nullptr);
-  EXPECT_FALSE(run.composition().pair_list->keeps_history());
+  EXPECT_EQ(run.composition().pair_list->stores(), 0u);  // nothing rides on the pair list
   run.run();
-  EXPECT_TRUE(run.composition().pair_list->u_t().empty());
+  EXPECT_EQ(pair_array_names(run), "pairs/row_start pairs/neighbour pairs/owner pairs/x_ref pairs/y_ref");
   EXPECT_NE(run.composition().law_name.find("tangential=none"), std::string::npos);
 }
 
@@ -30,7 +40,9 @@ TEST(Effects, SpinOffKeepsFrictionButNoSpinArrays) {
   sim::Run run(test::scene({"effects.spin=off"}));
   EXPECT_FALSE(run.state().has_spin());
   EXPECT_NE(run.composition().law_name.find("no-spin"), std::string::npos);
-  EXPECT_TRUE(run.composition().pair_list->keeps_history());
+  EXPECT_EQ(run.composition().pair_list->stores(), 1u);  // the pair term's history
+  EXPECT_EQ(pair_array_names(run),
+            "pairs/row_start pairs/neighbour pairs/owner pairs/x_ref pairs/y_ref pairs/u_t pairs/last_touch");
 }
 
 TEST(Effects, PairsOffAndBaseOffAreAbsent) {

@@ -396,7 +396,7 @@ TEST(HardCases, PairListThroughALeapToTenThousand) {
     s.x[i] = leaper ? 10.0 + 1.05 * static_cast<double>(i % 10) + 30.0 * static_cast<double>(i / 10) : L * rng.uniform();
     y_base[i] = s.y[i] = leaper ? 1.0 + 1.05 * static_cast<double>(i / 10 % 2) : 1.0 + 5.0 * rng.uniform();
   }
-  sim::PairList list(L, skin, true);
+  sim::PairList list(L, skin);
   list.build(s);
   const int columns = list.columns();
   std::size_t most_entries = 0;

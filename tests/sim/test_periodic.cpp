@@ -5,6 +5,7 @@
 #include <set>
 
 #include "libsim/core/random.hpp"
+#include "libsim/forces/pair_term.hpp"
 #include "libsim/neighbor/pair_list.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
@@ -38,7 +39,7 @@ TEST(PairList, MatchesBruteForceWithDisksFarAboveTheBase) {
     // Most near the base, some leaping to 1e4, a few stacked far up together.
     s.y[i] = i % 10 == 0 ? 1e4 + 3 * rng.uniform() : 1 + 6 * rng.uniform();
   }
-  sim::PairList list(L, skin, true);
+  sim::PairList list(L, skin);
   list.build(s);
   std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
   for (std::uint32_t i = 0; i < s.size(); ++i)
@@ -90,4 +91,42 @@ TEST(Crossings, NetCountEqualsNetDisplacementInAFlowingRun) {
     expected += static_cast<std::int64_t>(std::floor((X[i] - xf) / L) - std::floor((X0[i] - xf) / L));
   EXPECT_GT(run.crossings().size(), 50u);  // the flow moved
   EXPECT_EQ(run.crossings().net(), expected);
+}
+
+// The pair term owns the tangential history; the list only says, at each
+// rebuild, which old entry a new one continues. A pair that stays listed keeps
+// its u_t and last touch, a pair that leaves takes them nowhere, and a new pair
+// starts untouched.
+TEST(PairList, ARebuildCarriesEachSurvivingPairsHistoryToItsNewEntry) {
+  const double L = 20.04, skin = 0.3;
+  sim::State s;
+  s.resize(4, false);
+  s.x = {1.0, 2.1, 8.0, 15.0};  // 0-1 listed; 2 and 3 alone
+  s.y = {1.5, 1.5, 1.5, 1.5};
+  sim::PairList list(L, skin);
+  sim::PairHistory history;
+  list.attach(&history);
+  list.build(s);
+  ASSERT_EQ(list.neighbour().size(), 1u);
+  ASSERT_EQ(history.u_t.size(), 1u);
+  EXPECT_EQ(history.last[0], -2);  // new: never touched
+  history.u_t[0] = 0.125;
+  history.last[0] = 41;
+  // Disk 2 comes next to disk 1 (entry 1-2 is new, listed after 0-1 under its owners).
+  s.x[2] = 3.2;
+  list.build(s);
+  ASSERT_EQ(list.neighbour().size(), 2u);
+  EXPECT_EQ(list.owner()[0], 0u);
+  EXPECT_EQ(list.neighbour()[0], 1u);
+  EXPECT_EQ(history.u_t[0], 0.125);
+  EXPECT_EQ(history.last[0], 41);
+  EXPECT_EQ(list.owner()[1], 1u);
+  EXPECT_EQ(history.u_t[1], 0.0);
+  EXPECT_EQ(history.last[1], -2);
+  // Disk 0 leaves: its pair's history goes with it.
+  s.x[0] = 12.0;
+  list.build(s);
+  ASSERT_EQ(list.neighbour().size(), 1u);
+  EXPECT_EQ(list.owner()[0], 1u);
+  EXPECT_EQ(history.u_t[0], 0.0);
 }
