@@ -188,7 +188,7 @@ bool FreeFlight::list_due(std::int64_t) const {
   const double L = setup_.L;
   for (std::uint32_t i : active_) {
     const double dx = wrap_dx(state_->x[i] - xr[i], L), dy = state_->y[i] - yr[i];
-    const double speed = std::sqrt(state_->vx[i] * state_->vx[i] + state_->vy[i] * state_->vy[i]);
+    const double speed = std::abs(state_->vx[i]) + std::abs(state_->vy[i]);  // >= |v|: no square root per disk
     const double reach = list_reach(speed);
     if (!(dx * dx + dy * dy < reach * reach) || reach <= 0.0) return true;  // NaN too
   }
@@ -226,8 +226,9 @@ double FreeFlight::margin(std::size_t a, double speed_free) const {
   // stepped: four steps of their closing speed and of the active disk's
   // acceleration, and at least 1e-4 d.
   const double dt = setup_.dt;
-  const double vx = state_->vx[a], vy = state_->vy[a], ax = accel_->ax[a], ay = accel_->ay[a];
-  const double va = std::sqrt(vx * vx + vy * vy), aa = std::sqrt(ax * ax + ay * ay);
+  // 1-norms: no smaller than the speeds, and no square root per neighbour.
+  const double va = std::abs(state_->vx[a]) + std::abs(state_->vy[a]);
+  const double aa = std::abs(accel_->ax[a]) + std::abs(accel_->ay[a]);
   return 1e-4 * kDiameter + 4.0 * dt * (va + speed_free) + 4.0 * dt * dt * aa;
 }
 
@@ -293,7 +294,6 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
       if (!free_[j]) {
         const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
         if (gap < 2.0 * margin(j, speed)) {  // twice the waking margin: no flapping
-          ++dbg_[3];
           blocked = true;
           return s;
         }
@@ -325,7 +325,6 @@ void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   bool blocked = false;
   const std::int64_t w = horizon(i, s, blocked);
   if (blocked || w - s < kMinHorizon) retry_[i] = s + kRetryAfter;
-  if (blocked) ++dbg_[1]; else if (w - s < kMinHorizon) ++dbg_[2];
   if (blocked || w - s < kMinHorizon) return;
   integrator_->enter_free_flight(i);
   free_[i] = 1;
@@ -407,8 +406,8 @@ void FreeFlight::after_step(std::int64_t s) {
   wake_due(s);
   // 4. Active disks that can fly.
   for (std::uint32_t i : active_) {
-    if (touched_[i] || free_[i] || !is_active_[i]) continue;
-    if (!integrator_->in_free_flight(i, setup_.g, setup_.dt)) { ++dbg_[0]; continue; }
+    if (touched_[i] || free_[i] || !is_active_[i] || s < retry_[i]) continue;  // the cheap tests first
+    if (!integrator_->in_free_flight(i, setup_.g, setup_.dt)) continue;
     try_free(i, s);
   }
   if (active_dirty_) rebuild_active();

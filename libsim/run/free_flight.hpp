@@ -128,8 +128,6 @@ class FreeFlight {
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
   std::vector<std::uint32_t> scratch_;
   FlightCounters counters_;
- public:
-  mutable std::int64_t dbg_[8] = {};
 };
 
 }  // namespace granflow::sim

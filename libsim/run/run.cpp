@@ -203,16 +203,16 @@ void Run::step_active(std::int64_t limit) {
   const double dt = scene_.dt, L = scene_.L();
   const DiskRange disks = DiskRange::of(active);
   double* x = state_.x.data();
-  disks.for_each([&](std::size_t i) { x_prev_[i] = x[i]; });
-  composition_.integrator->predict(dt, disks);
   std::uint8_t* touched = flight_.touched();
   const bool spin = state_.has_spin();
-  disks.for_each([&](std::size_t i) {
+  disks.for_each([&](std::size_t i) {  // one pass: what the step reads fresh
+    x_prev_[i] = x[i];
     accel_.ax[i] = 0.0;
     accel_.ay[i] = 0.0;
     if (spin) accel_.alpha[i] = 0.0;
     touched[i] = 0;
   });
+  composition_.integrator->predict(dt, disks);
   const ActiveDisks on{disks, flight_.is_active(), touched};
   for (auto& t : composition_.terms) t->add_on(state_, accel_, next, on);
   composition_.integrator->correct(dt, disks);
