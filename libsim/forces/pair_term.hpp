@@ -106,26 +106,8 @@ class PairTerm final : public ForceTerm {
       rx = rx > half ? rx - L : rx;
       rx = rx < -half ? rx + L : rx;
       const double ry = y[j] - y[i];
-      double u = 0.0;
-      if constexpr (Law::kHistory) u = (last[e] == step - 1) ? u_t[e] : 0.0;
-      double omega_sum = 0.0;
-      if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
-      const contact::ContactForce f =
-          contact::evaluate(law_, rx, ry, r2[e], s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum, u);
-      if constexpr (Law::kHistory) {
-        u_t[e] = u;
-        last[e] = step;
-      }
-      a.ax[i] += f.fx / kMass;
-      a.ay[i] += f.fy / kMass;
-      a.ax[j] -= f.fx / kMass;
-      a.ay[j] -= f.fy / kMass;
-      if constexpr (Law::kSpin) {
-        a.alpha[i] += f.torque * kInvInertia;
-        a.alpha[j] += f.torque * kInvInertia;  // same sign on both disks (docs/model.md)
-      }
+      touch(s, a, step, e, i, j, rx, ry, r2[e], u_t, last, max_overlap);
       ++contacts;
-      max_overlap = std::max(max_overlap, f.overlap);
     }
     stats_.contacts += contacts;
     stats_.max_overlap = max_overlap;
@@ -159,28 +141,10 @@ class PairTerm final : public ForceTerm {
         const double ry = y[j] - y[i];
         const double r2 = rx * rx + ry * ry;
         if (r2 >= kDiameter * kDiameter) continue;
-        double u = 0.0;
-        if constexpr (Law::kHistory) u = (last[e] == step - 1) ? u_t[e] : 0.0;
-        double omega_sum = 0.0;
-        if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
-        const contact::ContactForce f =
-            contact::evaluate(law_, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum, u);
-        if constexpr (Law::kHistory) {
-          u_t[e] = u;
-          last[e] = step;
-        }
-        a.ax[i] += f.fx / kMass;
-        a.ay[i] += f.fy / kMass;
-        a.ax[j] -= f.fx / kMass;
-        a.ay[j] -= f.fy / kMass;
-        if constexpr (Law::kSpin) {
-          a.alpha[i] += f.torque * kInvInertia;
-          a.alpha[j] += f.torque * kInvInertia;
-        }
+        touch(s, a, step, e, i, j, rx, ry, r2, u_t, last, max_overlap);
         active.touched[i] = 1;
         active.touched[j] = 1;
         ++contacts;
-        max_overlap = std::max(max_overlap, f.overlap);
       }
     });
     stats_.contacts += contacts;
@@ -188,6 +152,31 @@ class PairTerm final : public ForceTerm {
   }
 
  private:
+  // One touching pair (entry e, i < j, r_ij = (rx, ry)): the law, its history, both disks' sums.
+  void touch(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, [[maybe_unused]] std::size_t e,
+             std::uint32_t i, std::uint32_t j, double rx, double ry, double r2, [[maybe_unused]] double* u_t,
+             [[maybe_unused]] std::int64_t* last, double& max_overlap) {
+    double u = 0.0;
+    if constexpr (Law::kHistory) u = (last[e] == step - 1) ? u_t[e] : 0.0;
+    double omega_sum = 0.0;
+    if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
+    const contact::ContactForce f =
+        contact::evaluate(law_, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum, u);
+    if constexpr (Law::kHistory) {
+      u_t[e] = u;
+      last[e] = step;
+    }
+    a.ax[i] += f.fx / kMass;
+    a.ay[i] += f.fy / kMass;
+    a.ax[j] -= f.fx / kMass;
+    a.ay[j] -= f.fy / kMass;
+    if constexpr (Law::kSpin) {
+      a.alpha[i] += f.torque * kInvInertia;
+      a.alpha[j] += f.torque * kInvInertia;  // same sign on both disks (docs/model.md)
+    }
+    max_overlap = std::max(max_overlap, f.overlap);
+  }
+
   Law law_;
   [[no_unique_address]] std::conditional_t<Law::kHistory, PairHistory, NoPairHistory> history_;
   PairList list_;  // after history_: it holds a pointer to it
