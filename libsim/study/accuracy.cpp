@@ -174,13 +174,22 @@ void time_points(const AccuracyConfig& c, std::vector<Point>& points) {
     runs[k] = std::make_unique<Run>(flow_scene(points[k].integrator, dt, 1, t_end, c, points[k].free_flight));
     runs[k]->advance(std::llround(c.timing_warmup / dt));
   }
+  // Every integrator evaluates the forces once per step on the disks it steps:
+  // all of them, or with jumps the active ones, counted by the schedule.
+  std::vector<double> evaluations(points.size(), 0.0);
+  const auto stepped = [](const Run& run) {
+    return run.free_flight() ? static_cast<double>(run.free_flight()->counters().active_disk_steps)
+                             : static_cast<double>(run.scene().n) * static_cast<double>(run.state().step);
+  };
   for (int rep = 0; rep < c.timing_repeats; ++rep)
     for (std::size_t k = 0; k < points.size(); ++k) {
       if (!runs[k]) continue;
+      const double before = stepped(*runs[k]);
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_seconds();
       runs[k]->advance(c.timing_steps);
       cpu[k].push_back(thread_cpu_seconds() - c0);
+      evaluations[k] += stepped(*runs[k]) - before;
       wall[k].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
   for (std::size_t k = 0; k < points.size(); ++k) {
@@ -190,6 +199,7 @@ void time_points(const AccuracyConfig& c, std::vector<Point>& points) {
     const double w = median(wall[k]), u = median(cpu[k]);
     points[k].wall_per_time = w / simulated;
     points[k].cpu_per_time = u / simulated;
+    points[k].force_evaluations_per_time = evaluations[k] / (simulated * c.timing_repeats);
     points[k].particle_steps_per_s = work / w;
     points[k].cpu_particle_steps_per_s = work / u;
   }
@@ -452,11 +462,11 @@ std::string format_table(const AccuracyReport& r) {
       << r.ref_flow.classes() << "); noise = 2 sigma of the difference\n";
   o << "  cost: the flow scene timed in runs of its own (median of " << c.timing_repeats << " windows of "
     << c.timing_steps << " steps, interleaved over the points): wall and CPU seconds per unit simulated time,\n"
-    << "        million moving-particle-steps per wall second\n\n";
+    << "        million moving-particle-steps per wall second, disk force evaluations per unit simulated time\n\n";
   char line[400];
-  std::snprintf(line, sizeof line, "%-7s %-8s %-9s %-9s %-9s %-9s %-9s %-17s %-13s %-10s %-10s %-7s\n", "integ", "dt",
+  std::snprintf(line, sizeof line, "%-7s %-8s %-9s %-9s %-9s %-9s %-9s %-17s %-13s %-10s %-10s %-7s %-9s\n", "integ", "dt",
                 "en_pair", "en_base", "position", "velocity", "energy", "mean_E (noise)", "classes", "wall/time",
-                "cpu/time", "Mps/s");
+                "cpu/time", "Mps/s", "evals/time");
   o << line;
   for (const Point& p : r.points) {
     if (!p.stable) {
@@ -467,11 +477,11 @@ std::string format_table(const AccuracyReport& r) {
     }
     const std::string stat = std::isnan(p.error[kMeanE]) ? "-" : g(p.error[kMeanE], 2) + " (" + g(p.noise_mean_E, 2) + ")";
     const std::string cls = c.flow ? p.flow.classes() + (p.class_changed ? " *" : "") : "-";
-    std::snprintf(line, sizeof line, "%-7s %-8s %-9s %-9s %-9s %-9s %-9s %-17s %-13s %-10s %-10s %-7s\n",
+    std::snprintf(line, sizeof line, "%-7s %-8s %-9s %-9s %-9s %-9s %-9s %-17s %-13s %-10s %-10s %-7s %-9s\n",
                   label(p).c_str(), g(p.dt).c_str(), g(p.error[kEnPair], 2).c_str(), g(p.error[kEnBase], 2).c_str(),
                   g(p.error[kPosition], 2).c_str(), g(p.error[kVelocity], 2).c_str(), g(p.error[kEnergy], 2).c_str(),
                   stat.c_str(), cls.c_str(), g(p.wall_per_time, 3).c_str(), g(p.cpu_per_time, 3).c_str(),
-                  g(p.particle_steps_per_s / 1e6, 3).c_str());
+                  g(p.particle_steps_per_s / 1e6, 3).c_str(), g(p.force_evaluations_per_time, 3).c_str());
     o << line;
   }
   o << "\n(* the class counts differ from the reference's)\n\nobserved order (nominal):\n";
@@ -548,6 +558,7 @@ std::string to_json(const AccuracyReport& r) {
       << ", \"mean_E_se\": " << jnum(p.flow.se) << ", \"classes\": " << jstr(p.flow.classes())
       << ", \"class_changed\": " << (p.class_changed ? "true" : "false")
       << ", \"wall_per_unit_time\": " << jnum(p.wall_per_time) << ", \"cpu_per_unit_time\": " << jnum(p.cpu_per_time)
+      << ", \"force_evaluations_per_unit_time\": " << jnum(p.force_evaluations_per_time)
       << ", \"particle_steps_per_s\": " << jnum(p.particle_steps_per_s)
       << ", \"cpu_particle_steps_per_s\": " << jnum(p.cpu_particle_steps_per_s) << "}"
       << (k + 1 < r.points.size() ? "," : "")

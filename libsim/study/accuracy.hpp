@@ -81,6 +81,8 @@ struct Point {
   bool class_changed = false;
   double wall_per_time = 0.0;        // wall s per unit simulated time (flow scene, median window)
   double cpu_per_time = 0.0;         // the same in this thread's CPU seconds
+  double force_evaluations_per_time = 0.0;  // disk force evaluations per unit simulated time (timed windows):
+                                            // n / dt when stepped, fewer with free-flight jumps
   double particle_steps_per_s = 0.0;      // moving-particle-steps per wall second
   double cpu_particle_steps_per_s = 0.0;  // per CPU second
   bool meets(double tolerance) const;  // every measure run meets it (mean_E within tolerance + noise, same class)

@@ -63,7 +63,28 @@ TEST(Accuracy, TinyStudyRunsEveryPointAndSkipsTheUnstableOne) {
     EXPECT_GT(p.wall_per_time, 0.0);
     EXPECT_GT(p.cpu_per_time, 0.0);
     EXPECT_GT(p.particle_steps_per_s, 1e5);
+    // Stepped, every disk's forces are evaluated once per step: n / dt (n = 20).
+    EXPECT_NEAR(p.force_evaluations_per_time, 20.0 / p.dt, 1e-9 * 20.0 / p.dt) << p.integrator << " " << p.dt;
   }
+}
+
+// The free-flight axis: the same point with jumps evaluates forces on fewer
+// disk-steps, and its deterministic measures (contacts integrated the same
+// way) are the stepped ones to round-off.
+TEST(Accuracy, JumpPointsEvaluateFewerForcesWithTheSameContacts) {
+  sim::study::AccuracyConfig c = tiny();
+  c.integrators = {"gear3"};
+  c.dts = {1e-4};
+  c.free_flights = {"step", "jump"};
+  const auto r = sim::study::run_accuracy(c);
+  ASSERT_EQ(r.points.size(), 2u);
+  const Point &step = r.points[0], &jump = r.points[1];
+  EXPECT_EQ(step.free_flight, "step");
+  EXPECT_EQ(jump.free_flight, "jump");
+  EXPECT_LT(jump.force_evaluations_per_time, 0.5 * step.force_evaluations_per_time);
+  EXPECT_NEAR(jump.en_pair, step.en_pair, 1e-12);
+  EXPECT_NEAR(jump.en_base, step.en_base, 1e-12);
+  EXPECT_NEAR(jump.error[kPosition], step.error[kPosition], 1e-8);
 }
 
 TEST(Accuracy, RestitutionErrorIsFirstOrderForEveryIntegrator) {
