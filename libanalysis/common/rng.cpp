@@ -48,14 +48,7 @@ const gsl_rng_type kXoshiroType{"granflow-xoshiro256**", 0xffffffffUL, 0UL,
 
 }  // namespace
 
-std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
+std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
   std::uint64_t a = seed;
   const std::uint64_t h = splitmix64(a);
   std::uint64_t b = h ^ (stream * 0xd1b54a32d192ed03ULL);

@@ -10,16 +10,26 @@
 
 #include <gsl/gsl_rng.h>
 
+#include "libsim/core/random.hpp"
+
 namespace granflow::analysis {
 
-/// splitmix64 (Steele, Lea & Flood 2014): one step of the 64-bit mixer.
-/// Used to expand a seed into generator state and to derive stream seeds.
-[[nodiscard]] std::uint64_t splitmix64(std::uint64_t& state);
+/// splitmix64 (Steele, Lea & Flood 2014): one step of the 64-bit mixer, the
+/// engine's own (libsim/core/random.hpp, header-only), so the mixer is written
+/// once. Used to expand a seed into generator state and to derive stream seeds.
+using sim::splitmix64;
 
-/// A seed for stream `stream` of a computation seeded with `seed`
-/// (e.g. realisation i of a study): two splitmix64 mixes, so neighbouring
-/// streams are uncorrelated.
-[[nodiscard]] std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
+/// A seed for stream `stream` of a computation seeded with `seed` (e.g.
+/// synthetic realisation i of a test or of calibrate_analysis): two splitmix64
+/// mixes, so neighbouring streams are uncorrelated.
+///
+/// Not sim::derive_seed (the seed of a study's task), though it does the same
+/// job with another formula: the calibration figures libanalysis/README.md
+/// quotes and the bands the suite asserts were measured on the streams of this
+/// formula. Switching it redraws every synthetic series: the quoted rates move
+/// (89 of 2000 false trends become 69) and Onset.SmallJumpOnRedNoiseDetectedAndLocated
+/// fails. A new computation takes sim::derive_seed; this stays for those figures.
+[[nodiscard]] std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream);
 
 /// A seed fixed by a series' bits and `seed`: a Monte Carlo test seeded by
 /// it gives the same data the same surrogates (reproducible) while different

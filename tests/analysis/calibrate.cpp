@@ -30,7 +30,7 @@ int main() {
     int trending = 0, stationary = 0, undecided = 0;
     const int N = 2000;
     for (int i = 0; i < N; ++i) {
-      ga::Rng rng(ga::derive_seed(999, static_cast<std::uint64_t>(i)));
+      ga::Rng rng(ga::stream_seed(999, static_cast<std::uint64_t>(i)));
       auto x = ga::test::ar1_series(rng, t.size(), c.phi, 1.0, 10.0);
       for (std::size_t k = 0; k < x.size(); ++k) x[k] += c.rise * t[k] / t.back();
       const auto r = ga::trend_test(t, x, o);
@@ -56,7 +56,7 @@ int main() {
     int now_trend = 0, now_undecided = 0, before_trend = 0, before_undecided = 0;
     const int N = 4000;
     for (int i = 0; i < N; ++i) {
-      ga::Rng rng(ga::derive_seed(4242, static_cast<std::uint64_t>(i)));
+      ga::Rng rng(ga::stream_seed(4242, static_cast<std::uint64_t>(i)));
       auto x = ga::test::ar1_series(rng, t.size(), c.phi, 1.0, 10.0);
       for (std::size_t k = 0; k < x.size(); ++k) x[k] += c.rise * t[k] / t.back();
       ga::TrendOptions now, before;
@@ -79,7 +79,7 @@ int main() {
     const double phi = corr > 0 ? std::exp(-1.0 / corr) : 0.0;
     int fired = 0;
     for (int i = 0; i < 1000; ++i) {
-      ga::Rng rng(ga::derive_seed(2024, static_cast<std::uint64_t>(i)));
+      ga::Rng rng(ga::stream_seed(2024, static_cast<std::uint64_t>(i)));
       const auto x = ga::test::ar1_series(rng, 500, phi, 25.0, 50.0);
       ga::OnsetOptions o;
       o.reference_begin = 300;

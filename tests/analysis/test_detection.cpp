@@ -68,7 +68,7 @@ TEST(Detection, PeriodRecoveredWithinTwoPercent) {
   // a = 0.3: the line is obvious; the test is of the period estimate.
   for (double T : {173.3, 311.7, 64.1}) {
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-      const auto r = analyse_stream(ga::derive_seed(seed, 1), 0.3, T);
+      const auto r = analyse_stream(ga::stream_seed(seed, 1), 0.3, T);
       EXPECT_TRUE(r.report.periodic) << "T " << T << " seed " << seed;
       EXPECT_LT(std::fabs(r.period - T) / T, 0.02) << "T " << T << " seed " << seed;
       EXPECT_NEAR(r.speed, kL / T, 0.02 * kL / T);
@@ -84,7 +84,7 @@ TEST(Detection, PowerAtFivePercentModulation) {
   unsigned detected = 0, period_ok = 0;
   const unsigned trials = 200;
   for (unsigned k = 0; k < trials; ++k) {
-    const auto r = analyse_stream(ga::derive_seed(2, k), 0.05, 173.3);
+    const auto r = analyse_stream(ga::stream_seed(2, k), 0.05, 173.3);
     detected += r.report.periodic;
     period_ok += r.report.periodic && std::fabs(r.period - 173.3) / 173.3 < 0.02;
   }
@@ -96,7 +96,7 @@ TEST(Detection, PowerAtFivePercentModulation) {
 TEST(Detection, FalseAlarmRateOnPoissonNoise) {
   const unsigned trials = 1000;
   Rates n;
-  for (unsigned k = 0; k < trials; ++k) n.add(analyse_stream(ga::derive_seed(3, k), 0.0, 0.0).report);
+  for (unsigned k = 0; k < trials; ++k) n.add(analyse_stream(ga::stream_seed(3, k), 0.0, 0.0).report);
   n.print("Poisson", trials);
   expect_in_band(n.red01, 0.01, trials, "red-noise verdict (surrogates)");
   expect_in_band(n.red05, 0.05, trials, "red-noise verdict (surrogates)");
@@ -114,7 +114,7 @@ TEST(Detection, FalseAlarmRateOnAr1NoiseAndWhiteTestContrast) {
   const unsigned trials = 1000;
   Rates n;
   for (unsigned k = 0; k < trials; ++k) {
-    ga::Rng rng(ga::derive_seed(4, k));
+    ga::Rng rng(ga::stream_seed(4, k));
     const auto x = ga::test::ar1_series(rng, 1024, 0.9, 50.0, 45.0);
     n.add(ga::analyse_periodicity(x, 10.0, options()));
   }

@@ -77,7 +77,7 @@ TEST(Episodes, KaplanMeierOfSyntheticClustersCoversTrueMedian) {
   const double mean = 400.0, every = 10.0, t_end = 2000.0;
   unsigned median_in = 0, mean_in = 0, realisations = 300;
   for (unsigned r = 0; r < realisations; ++r) {
-    ga::Rng rng(ga::derive_seed(31, r));
+    ga::Rng rng(ga::stream_seed(31, r));
     std::vector<double> t;
     for (double s = 0.0; s <= t_end + 1e-9; s += every) t.push_back(s);
     std::vector<ga::Episode> all;

@@ -37,7 +37,7 @@ unsigned false_alarms(double phi, double alpha, std::size_t surrogates, unsigned
   o.surrogates = surrogates;
   unsigned fired = 0;
   for (unsigned i = 0; i < series; ++i) {
-    ga::Rng rng(ga::derive_seed(base, i));
+    ga::Rng rng(ga::stream_seed(base, i));
     const auto r = ga::detect_onset(flux(rng, phi, 1e9, 0.0), 0.0, 10.0, o);
     fired += !r.censored;
     if (r.censored) {
@@ -109,7 +109,7 @@ TEST(Onset, SmallJumpOnRedNoiseDetectedAndLocated) {
   unsigned found = 0, close = 0;
   double worst = 0.0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
-    ga::Rng rng(ga::derive_seed(77, seed));
+    ga::Rng rng(ga::stream_seed(77, seed));
     const auto r = ga::detect_onset(flux(rng, red_phi, 2000.0, 2.5), 0.0, 10.0, options());
     if (r.censored) continue;
     ++found;

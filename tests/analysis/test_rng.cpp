@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include <gsl/gsl_randist.h>
 
@@ -51,8 +52,16 @@ TEST(Rng, UniformInUnitIntervalWithRightMoments) {
   EXPECT_NEAR(sum2 / n - (sum / n) * (sum / n), 1.0 / 12.0, 1e-3);
 }
 
-TEST(Rng, DerivedSeedsDiffer) {
-  EXPECT_NE(ga::derive_seed(1, 0), ga::derive_seed(1, 1));
-  EXPECT_NE(ga::derive_seed(1, 0), ga::derive_seed(2, 0));
-  EXPECT_EQ(ga::derive_seed(5, 9), ga::derive_seed(5, 9));
+// stream_seed's values are what the suite's bands and the README's
+// calibration figures were measured on: fixed, distinct per stream, and not
+// sim::derive_seed's (rng.hpp says why both exist).
+TEST(Rng, StreamSeedsAreFixedAndDistinct) {
+  EXPECT_EQ(ga::stream_seed(999, 0), 856510895548947240ULL);   // calibrate_analysis's first trend series
+  EXPECT_EQ(ga::stream_seed(999, 1), 16419702593371288092ULL);
+  EXPECT_EQ(ga::stream_seed(31, 0), 8859840035076272302ULL);
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed : {0ULL, 1ULL, 2ULL, 999ULL})
+    for (std::uint64_t stream = 0; stream < 10000; ++stream) seen.insert(ga::stream_seed(seed, stream));
+  EXPECT_EQ(seen.size(), 40000u);
+  EXPECT_NE(ga::stream_seed(1, 0), granflow::sim::derive_seed(1, 0));
 }

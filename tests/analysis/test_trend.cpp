@@ -25,7 +25,7 @@ Counts classify(double phi, std::size_t n, double rise, unsigned series, std::ui
   const auto t = times(n);
   Counts c;
   for (unsigned i = 0; i < series; ++i) {
-    ga::Rng rng(ga::derive_seed(base, i));
+    ga::Rng rng(ga::stream_seed(base, i));
     auto x = ga::test::ar1_series(rng, n, phi, 1.0, 10.0);
     for (std::size_t k = 0; k < n; ++k) x[k] += rise * t[k] / t.back();
     const auto r = ga::trend_test(t, x, o);
@@ -111,7 +111,7 @@ TEST(Trend, NoiselessRampHasItsSlope) {
 TEST(Trend, SaturatingTransientIsRising) {
   unsigned rising = 0, stationary = 0;
   for (std::uint64_t s = 0; s < 100; ++s) {
-    ga::Rng rng(ga::derive_seed(26, s));
+    ga::Rng rng(ga::stream_seed(26, s));
     const auto t = times(226);
     auto x = ga::test::ar1_series(rng, t.size(), 0.8, 0.25, 0.0);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] += 8.5 - 4.0 * std::exp(-(75.0 + t[i]) / 100.0);
@@ -189,7 +189,7 @@ GrowthCounts growth(unsigned series, std::uint64_t base, double sd, F shape) {
   const auto t = times(2000);
   GrowthCounts c;
   for (unsigned i = 0; i < series; ++i) {
-    ga::Rng rng(ga::derive_seed(base, i));
+    ga::Rng rng(ga::stream_seed(base, i));
     auto x = ga::test::ar1_series(rng, t.size(), 0.9, sd * sd, 0.0);
     for (std::size_t k = 0; k < x.size(); ++k) x[k] += shape(t[k] / t.back());
     switch (ga::growth_test(t, x).verdict) {

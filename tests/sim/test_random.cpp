@@ -2,6 +2,8 @@
 // gives the same initial condition on every machine and standard library.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "libsim/core/random.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
@@ -21,6 +23,21 @@ TEST(Random, TheSequenceOfSeed1IsFixed) {
   EXPECT_EQ(r.next(), 9600361134598540522ULL);
   sim::Random u(1);
   EXPECT_EQ(u.uniform(), 0.70292183315885048);
+}
+
+// derive_seed is the one seed derivation of a study's tasks: a fixed value for
+// a fixed (seed, id), or every stored study result and task file changes its
+// meaning; and a distinct stream for every id and every study seed.
+TEST(Random, DeriveSeedIsFixedAndDistinctPerId) {
+  EXPECT_EQ(sim::derive_seed(1, 0), 9626026794937781409ULL);
+  EXPECT_EQ(sim::derive_seed(1, 1), 17976013367585798959ULL);
+  EXPECT_EQ(sim::derive_seed(2, 0), 12876462964746198488ULL);
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed : {0ULL, 1ULL, 2ULL, ~0ULL})
+    for (std::uint64_t id = 0; id < 10000; ++id) seen.insert(sim::derive_seed(seed, id));
+  EXPECT_EQ(seen.size(), 40000u);
+  // Neighbouring ids give unrelated streams: their first draws differ.
+  EXPECT_NE(sim::Random(sim::derive_seed(1, 0)).next(), sim::Random(sim::derive_seed(1, 1)).next());
 }
 
 TEST(Random, PaperInitialConditionFromTheSeed) {
