@@ -121,6 +121,17 @@ std::string integrator_names() {
   [](Scene& s, std::string_view v, const std::string& w) { s.field = parse_reals(v, w); }, \
       [](const Scene& s) { return fmt_list(s.field); }
 
+// The contact coefficients' defaults as `granflow keys` shows them, formatted
+// from contact::Coefficients: the numbers are written once, in
+// contact/coefficients.hpp (defined before kKeywords, which views them).
+struct CoefficientTexts {
+  std::string k_n, k_t, eta_n, eta_t, mu;
+};
+const CoefficientTexts kCoefficientDefaults = [] {
+  const contact::Coefficients c;
+  return CoefficientTexts{fmt(c.k_n), fmt(c.k_t), fmt(c.eta_n), fmt(c.eta_t), fmt(c.mu)};
+}();
+
 // The one table of scene keywords. Defaults are the paper's (Table 1, the
 // fig. 2 set-up at rho = 1).
 const Keyword kKeywords[] = {
@@ -156,11 +167,11 @@ const Keyword kKeywords[] = {
      [](const Scene& s) { return std::to_string(s.seed); }},
     {"scene", "t_end", "100", "simulated time to run", GF_REAL(t_end)},
     {"scene", "dt", "1e-4", "time step", GF_REAL(dt)},
-    {"model", "k_n", "50000", "normal spring constant", GF_REAL(coefficients.k_n)},
-    {"model", "k_t", "16666.666666666668", "tangential spring constant", GF_REAL(coefficients.k_t)},
-    {"model", "eta_n", "35.68", "normal damping", GF_REAL(coefficients.eta_n)},
-    {"model", "eta_t", "11.893333333333333", "tangential damping", GF_REAL(coefficients.eta_t)},
-    {"model", "mu", "0.5", "Coulomb friction coefficient", GF_REAL(coefficients.mu)},
+    {"model", "k_n", kCoefficientDefaults.k_n, "normal spring constant", GF_REAL(coefficients.k_n)},
+    {"model", "k_t", kCoefficientDefaults.k_t, "tangential spring constant", GF_REAL(coefficients.k_t)},
+    {"model", "eta_n", kCoefficientDefaults.eta_n, "normal damping", GF_REAL(coefficients.eta_n)},
+    {"model", "eta_t", kCoefficientDefaults.eta_t, "tangential damping", GF_REAL(coefficients.eta_t)},
+    {"model", "mu", kCoefficientDefaults.mu, "Coulomb friction coefficient", GF_REAL(coefficients.mu)},
     {"model", "epsilon", "0.001", "half gap of the base: glued disks 2 epsilon d apart", GF_REAL(epsilon)},
     {"model", "normal", "paper", "paper (F_n as written, may pull) | repulsive (F_n clamped to push only)",
      [](Scene& s, std::string_view v, const std::string& w) {

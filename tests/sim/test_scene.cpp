@@ -1,9 +1,12 @@
 // Scene files: defaults, overrides, and every kind of bad input with its message.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
 #include <ostream>
 
 #include "libsim/core/errors.hpp"
+#include "libsim/core/format.hpp"
 #include "libsim/scene/scene.hpp"
 
 #include <unistd.h>
@@ -36,6 +39,36 @@ TEST(Scene, DefaultsAreThePapers) {
   EXPECT_EQ(s.epsilon, 0.001);
   EXPECT_EQ(s.dt, 1e-4);
   EXPECT_EQ(s.integrator, "gear3");
+}
+
+// The coefficients' defaults are written once, in contact::Coefficients: the
+// default scene holds exactly those bits, and the keyword table (what
+// `granflow keys` and the stored scene show) prints exactly those numbers,
+// which are the texts granflow has always shown.
+TEST(Scene, CoefficientDefaultsComeFromTheOneStruct) {
+  const sim::Scene s = sim::parse_scene_text("", "default");
+  const sim::contact::Coefficients c{};
+  struct Row {
+    const char* key;
+    double scene, one;
+    const char* shown;
+  };
+  for (const Row& r : {Row{"model.k_n", s.coefficients.k_n, c.k_n, "50000"},
+                       Row{"model.k_t", s.coefficients.k_t, c.k_t, "16666.666666666668"},
+                       Row{"model.eta_n", s.coefficients.eta_n, c.eta_n, "35.68"},
+                       Row{"model.eta_t", s.coefficients.eta_t, c.eta_t, "11.893333333333333"},
+                       Row{"model.mu", s.coefficients.mu, c.mu, "0.5"}}) {
+    SCOPED_TRACE(r.key);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(r.scene), std::bit_cast<std::uint64_t>(r.one));
+    const sim::Keyword* k = sim::find_keyword(r.key);
+    ASSERT_NE(k, nullptr);
+    EXPECT_EQ(k->default_value, sim::format_number(r.one));
+    EXPECT_EQ(k->default_value, r.shown);
+    EXPECT_EQ(k->get(s), k->default_value);
+    const std::string key = std::string(r.key).substr(6);  // after "model."
+    EXPECT_NE(sim::scene_text(s).find("\n" + key + " = " + r.shown + "\n"), std::string::npos);
+    EXPECT_NE(sim::keywords_help().find("(default " + std::string(r.shown) + ")"), std::string::npos);
+  }
 }
 
 TEST(Scene, RhoGivesNAsInThePaper) {
