@@ -3,6 +3,9 @@ include(GoogleTest)
 add_subdirectory(sim)
 add_subdirectory(export)
 add_subdirectory(install)
+# The paths docs/architecture.md cites exist (a rename breaks this, not the doc).
+add_test(NAME docs.architecture_paths
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_paths.sh ${PROJECT_SOURCE_DIR}/docs/architecture.md ${PROJECT_SOURCE_DIR})
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
