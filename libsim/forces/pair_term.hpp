@@ -91,12 +91,6 @@ class PairTerm final : public ForceTerm {
       r2[e] = rx * rx + ry * ry;
     }
     // Pass 2: the touching pairs, in list order (so the sums have a fixed order).
-    [[maybe_unused]] double* u_t = nullptr;
-    [[maybe_unused]] std::int64_t* last = nullptr;
-    if constexpr (Law::kHistory) {
-      u_t = history_.u_t.data();
-      last = history_.last.data();
-    }
     double max_overlap = stats_.max_overlap;
     std::int64_t contacts = 0;
     for (std::size_t e = 0; e < pairs; ++e) {
@@ -106,7 +100,7 @@ class PairTerm final : public ForceTerm {
       rx = rx > half ? rx - L : rx;
       rx = rx < -half ? rx + L : rx;
       const double ry = y[j] - y[i];
-      touch(s, a, step, e, i, j, rx, ry, r2[e], u_t, last, max_overlap);
+      touch(s, a, step, e, i, j, rx, ry, r2[e], max_overlap);
       ++contacts;
     }
     stats_.contacts += contacts;
@@ -122,12 +116,6 @@ class PairTerm final : public ForceTerm {
     const std::uint32_t* __restrict nbr = list_.neighbour().data();
     const double* __restrict x = s.x.data();
     const double* __restrict y = s.y.data();
-    [[maybe_unused]] double* u_t = nullptr;
-    [[maybe_unused]] std::int64_t* last = nullptr;
-    if constexpr (Law::kHistory) {
-      u_t = history_.u_t.data();
-      last = history_.last.data();
-    }
     double max_overlap = stats_.max_overlap;
     std::int64_t contacts = 0;
     if (list_.rows() != s.size()) return;  // no list yet: only before the first build
@@ -141,7 +129,7 @@ class PairTerm final : public ForceTerm {
         const double ry = y[j] - y[i];
         const double r2 = rx * rx + ry * ry;
         if (r2 >= kDiameter * kDiameter) continue;
-        touch(s, a, step, e, i, j, rx, ry, r2, u_t, last, max_overlap);
+        touch(s, a, step, e, static_cast<std::uint32_t>(i), j, rx, ry, r2, max_overlap);
         active.touched[i] = 1;
         active.touched[j] = 1;
         ++contacts;
@@ -154,17 +142,16 @@ class PairTerm final : public ForceTerm {
  private:
   // One touching pair (entry e, i < j, r_ij = (rx, ry)): the law, its history, both disks' sums.
   void touch(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, [[maybe_unused]] std::size_t e,
-             std::uint32_t i, std::uint32_t j, double rx, double ry, double r2, [[maybe_unused]] double* u_t,
-             [[maybe_unused]] std::int64_t* last, double& max_overlap) {
+             std::uint32_t i, std::uint32_t j, double rx, double ry, double r2, double& max_overlap) {
     double u = 0.0;
-    if constexpr (Law::kHistory) u = (last[e] == step - 1) ? u_t[e] : 0.0;
+    if constexpr (Law::kHistory) u = (history_.last[e] == step - 1) ? history_.u_t[e] : 0.0;
     double omega_sum = 0.0;
     if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
     const contact::ContactForce f =
         contact::evaluate(law_, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum, u);
     if constexpr (Law::kHistory) {
-      u_t[e] = u;
-      last[e] = step;
+      history_.u_t[e] = u;
+      history_.last[e] = step;
     }
     a.ax[i] += f.fx / kMass;
     a.ay[i] += f.fy / kMass;
