@@ -39,17 +39,22 @@ class BaseTerm final : public ForceTerm {
     }
   }
 
+  // Most disks are in flight: the height test stays in the loop (one compare
+  // per disk), the contact work is a call made only below the bumps' tops.
   void add(const State& s, Accel& a, std::int64_t step) override {
-    for (std::size_t i = 0, n = s.size(); i < n; ++i) add_one(s, a, step, i, nullptr);
+    const double* __restrict y = s.y.data();
+    for (std::size_t i = 0, n = s.size(); i < n; ++i)
+      if (y[i] < RoughBase::reach()) add_one(s, a, step, i, nullptr);
   }
   void add_on(const State& s, Accel& a, std::int64_t step, const ActiveDisks& active) override {
-    active.disks.for_each([&](std::size_t i) { add_one(s, a, step, i, active.touched); });
+    active.disks.for_each([&](std::size_t i) {
+      if (s.y[i] < RoughBase::reach()) add_one(s, a, step, i, active.touched);
+    });
   }
 
  private:
   void add_one(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i, std::uint8_t* touched_mark) {
     const double yi = s.y[i];
-    if (yi >= RoughBase::reach()) return;  // most disks are in flight: one compare
     const double spacing = base_.spacing();
     const double xi = s.x[i];
     const std::int64_t k0 = base_.left_of(xi);

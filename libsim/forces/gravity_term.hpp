@@ -2,6 +2,7 @@
 // Gravity along the slope: g sin(theta) down it (x), g cos(theta) into it (-y),
 // with g = 1. A term like the contacts, so a scene without gravity has none and
 // the free-flight schedule reads the constant acceleration of a free disk here.
+#include <algorithm>
 #include <cmath>
 
 #include "libsim/forces/force_term.hpp"
@@ -15,6 +16,12 @@ class GravityTerm final : public ForceTerm {
   double g_y() const { return g_y_; }
 
   std::string name() const override { return "gravity"; }
+  // The sums of a step start from gravity: the engine sets the accelerations
+  // to it in one pass instead of zeroing them and adding it.
+  void assign(Accel& a) const {
+    std::fill(a.ax.begin(), a.ax.end(), g_x_);
+    std::fill(a.ay.begin(), a.ay.end(), g_y_);
+  }
   void add(const State& s, Accel& a, std::int64_t) override {
     for (std::size_t i = 0, n = s.size(); i < n; ++i) {
       a.ax[i] += g_x_;

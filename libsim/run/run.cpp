@@ -132,10 +132,17 @@ const State& Run::state() const {
 }
 
 void Run::compute_forces(std::int64_t step_index) {
-  for (double& a : accel_.ax) a = 0.0;
-  for (double& a : accel_.ay) a = 0.0;
-  for (double& a : accel_.alpha) a = 0.0;
-  for (auto& t : composition_.terms) t->add(state_, accel_, step_index);
+  // Gravity, the first term, sets the sums' start (0 + g is g: the same bits as zeroing and adding it).
+  const auto* gravity = static_cast<const GravityTerm*>(composition_.gravity);
+  if (gravity) {
+    gravity->assign(accel_);
+  } else {
+    std::fill(accel_.ax.begin(), accel_.ax.end(), 0.0);
+    std::fill(accel_.ay.begin(), accel_.ay.end(), 0.0);
+  }
+  std::fill(accel_.alpha.begin(), accel_.alpha.end(), 0.0);
+  for (auto& t : composition_.terms)
+    if (t.get() != composition_.gravity) t->add(state_, accel_, step_index);
 }
 
 void Run::step_to(std::int64_t limit) {
