@@ -25,6 +25,17 @@ namespace po = boost::program_options;
 
 namespace granflow::cli {
 
+namespace {
+// A scene (INI) handed to analyze: not HDF5, and named .ini or opening with a
+// section or a comment. Told apart before the HDF5 reader's generic refusal.
+bool looks_like_scene_file(const std::string& path, const std::string& head) {
+  if (head.rfind("\x89HDF", 0) == 0) return false;
+  if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".ini") == 0) return true;
+  const auto first = head.find_first_not_of(" \t\r\n");
+  return first != std::string::npos && (head[first] == '[' || head[first] == '#' || head[first] == ';');
+}
+}  // namespace
+
 int cmd_analyze(const std::vector<std::string>& args) {
   namespace rep = analysis::report;
   po::options_description opts(
@@ -88,6 +99,9 @@ int cmd_analyze(const std::vector<std::string>& args) {
       in.read(head.data(), static_cast<std::streamsize>(head.size()));
       head.resize(static_cast<std::size_t>(in.gcount()));
     }
+    if (looks_like_scene_file(r, head))
+      throw sim::InputError("'" + r + "' is a scene file, not a run: run it first (granflow run " + r +
+                            " -o RUN.h5), then granflow analyze RUN.h5");
     if (sim::looks_like_lammps_dump(head)) {  // plain text, no HDF5: no child needed
       inputs.push_back(rep::read_lammps_run(r, dump));
       continue;

@@ -198,3 +198,12 @@ TEST(Cli, TheProjectedSizeIsShownAndARunThatDoesNotFitIsRefused) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(bad.output, "granflow run: error: GRANFLOW_FREE_BYTES = 'lots' is not a whole number of bytes >= 0\n");
 }
+
+// A scene file handed to analyze is named as such, with the command to run it.
+TEST(Cli, AnalyzeOnASceneFileSaysToRunItFirst) {
+  const std::string scene = std::string(GRANFLOW_SOURCE_DIR) + "/datasets/scenes/fig4.ini";
+  const auto r = test::granflow("analyze " + scene);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.output, "granflow analyze: error: '" + scene + "' is a scene file, not a run: run it first (granflow run " +
+                          scene + " -o RUN.h5), then granflow analyze RUN.h5\n");
+}
