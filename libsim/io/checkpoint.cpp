@@ -11,6 +11,7 @@
 
 #include "libsim/core/errors.hpp"
 #include "libsim/core/version.hpp"
+#include "libsim/forces/gravity_term.hpp"
 #include "libsim/io/h5.hpp"
 #include "libsim/io/run_file.hpp"
 

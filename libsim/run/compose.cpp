@@ -39,8 +39,9 @@ Composition compose(const Scene& scene) {
   if (!out.integrator) throw InputError("model.integrator = '" + scene.integrator + "': unknown integrator");
   const std::size_t n = static_cast<std::size_t>(scene.n);
   if (scene.effects.gravity) {  // first: the sums of the contact forces start from it
-    out.terms.push_back(std::make_unique<GravityTerm>(scene.sin_theta));
-    out.gravity = out.terms.back().get();
+    auto g = std::make_unique<GravityTerm>(scene.sin_theta);
+    out.gravity = g.get();
+    out.terms.push_back(std::move(g));
   }
   std::visit(
       [&](auto normal, auto tangential, auto spin) {

@@ -13,11 +13,12 @@
 
 namespace granflow::sim {
 
+class GravityTerm;
 class PairList;
 
 struct Composition {
   std::vector<std::unique_ptr<ForceTerm>> terms;
-  ForceTerm* gravity = nullptr;  // null without gravity
+  GravityTerm* gravity = nullptr;  // null without gravity; also the free acceleration of a disk in flight
   ForceTerm* base = nullptr;   // null without the base effect
   ForceTerm* pairs = nullptr;  // null without pair contacts
   PairList* pair_list = nullptr;

@@ -180,7 +180,7 @@ double FreeFlight::list_reach(double speed) const {
   return 0.5 * setup_.skin - 4.0 * speed * setup_.dt - 1e-3 * kDiameter;
 }
 
-bool FreeFlight::list_due(std::int64_t) const {
+bool FreeFlight::list_due() const {
   if (!list_) return false;
   if (list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return true;
   const auto& xr = list_->x_ref();
@@ -203,20 +203,17 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   // New neighbours: every free disk's wake is computed afresh.
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i]) wake_[i] = kNever;
-  std::vector<std::uint32_t> to_wake;
   for (std::size_t i = 0; i < free_.size(); ++i) {
     if (!free_[i]) continue;
     bool blocked = false;
     const std::int64_t w = horizon(i, s, blocked);
-    if (blocked || w <= s) {
-      to_wake.push_back(static_cast<std::uint32_t>(i));
+    if (blocked || w <= s) {  // due now: woken below with the others
+      set_wake(i, s);
       continue;
     }
     set_wake(i, w);
     for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) set_wake(scratch_[k], s + scratch_[k + 1]);
   }
-  for (std::uint32_t i : to_wake)
-    if (free_[i]) wake(i, s);
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i] && wake_[i] <= s) wake(i, s);
 }
@@ -381,7 +378,7 @@ void FreeFlight::after_step(std::int64_t s) {
   // follows.
   if (n_free_ == 0 && list_) {
     if (list_builds_seen_ != list_->builds()) rebuild_adjacency();
-  } else if (list_due(s)) {
+  } else if (list_due()) {
     rebuild_list(s);
   }
   // 2. Free disks an active one comes near.

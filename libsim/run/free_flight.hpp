@@ -103,7 +103,7 @@ class FreeFlight {
   std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked);
   void try_free(std::size_t i, std::int64_t s);
   void set_wake(std::size_t i, std::int64_t w);
-  bool list_due(std::int64_t s) const;
+  bool list_due() const;
   double list_reach(double speed) const;
   void rebuild_adjacency();
   void rebuild_active();

@@ -43,7 +43,7 @@ Run::Run(const Scene& scene, DtPolicy dt_policy) : scene_(scene) {
     f.skin = scene_.skin;
     f.base = composition_.base != nullptr;
     f.base_spacing = scene_.base().spacing();
-    const auto* gravity = dynamic_cast<const GravityTerm*>(composition_.gravity);
+    const GravityTerm* gravity = composition_.gravity;
     f.g = {gravity ? gravity->g_x() : 0.0, gravity ? gravity->g_y() : 0.0};
     if (state_.has_spin()) f.g.push_back(0.0);  // nothing turns a free disk
     flight_.bind(f, &state_, &accel_, composition_.integrator.get(), composition_.pair_list);
@@ -133,9 +133,8 @@ const State& Run::state() const {
 
 void Run::compute_forces(std::int64_t step_index) {
   // Gravity, the first term, sets the sums' start (0 + g is g: the same bits as zeroing and adding it).
-  const auto* gravity = static_cast<const GravityTerm*>(composition_.gravity);
-  if (gravity) {
-    gravity->assign(accel_);
+  if (composition_.gravity) {
+    composition_.gravity->assign(accel_);
   } else {
     std::fill(accel_.ax.begin(), accel_.ax.end(), 0.0);
     std::fill(accel_.ay.begin(), accel_.ay.end(), 0.0);

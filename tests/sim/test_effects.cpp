@@ -1,6 +1,7 @@
 // A scene pays only for the effects it calls for: what is off is not built.
 #include <gtest/gtest.h>
 
+#include "libsim/forces/gravity_term.hpp"
 #include "libsim/neighbor/pair_list.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
