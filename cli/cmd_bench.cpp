@@ -81,11 +81,15 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
       const auto& [a, b] = rows[r];
       std::printf("  \"%s\": {\"n\": %lld, \"warmup_time\": %g, \"steps_per_repeat\": %lld, "
                   "\"step_cpu_rate\": %.6g, \"jump_cpu_rate\": %.6g, \"speedup_cpu\": %.4g, "
-                  "\"stepped_share\": %.4g, \"contact_share\": %.4g, \"events_per_time\": %.6g}%s\n",
+                  "\"stepped_share\": %.4g, \"contact_share\": %.4g, \"events_per_time\": %.6g, "
+                  "\"list_builds_per_time\": %.6g, \"wakes_per_time\": {",
                   a.scene.c_str(), static_cast<long long>(a.n), a.warmup_time,
                   static_cast<long long>(a.steps_per_repeat), a.cpu_median(), b.cpu_median(),
                   b.cpu_median() / a.cpu_median(), b.stepped_share, b.contact_share, b.events_per_time,
-                  r + 1 < rows.size() ? "," : "");
+                  b.list_builds_per_time);
+      for (std::size_t c = 0; c < b.wakes_by_per_time.size(); ++c)
+        std::printf("%s\"%s\": %.6g", c ? ", " : "", sim::kWakeCauseNames[c], b.wakes_by_per_time[c]);
+      std::printf("}}%s\n", r + 1 < rows.size() ? "," : "");
     }
     std::printf("}\n");
     return 0;
@@ -101,6 +105,15 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
   std::printf("\nmps/s: moving-particle-steps (disks x steps) per second of the benchmark thread's CPU time.\n"
               "stepped: disk-steps integrated by stepping with jumps on; contact: of those, in contact;\n"
               "events/t: disks freed or woken per unit of simulated time.\n");
+  // Where flights end: which bound wakes the disks, per unit of simulated time.
+  std::printf("\nwakes per unit time, by what ended the flight; list: the schedule's pair-list rebuilds\n%-12s", "scene");
+  for (const char* name : sim::kWakeCauseNames) std::printf(" %11s", name);
+  std::printf(" %11s\n", "list builds");
+  for (const auto& [a, b] : rows) {
+    std::printf("%-12s", b.scene.c_str());
+    for (double w : b.wakes_by_per_time) std::printf(" %11.4g", w);
+    std::printf(" %11.4g\n", b.list_builds_per_time);
+  }
   return 0;
 }
 

@@ -39,6 +39,45 @@ double wrap_dx(double dx, double L) {
   return dx < -0.5 * L ? dx + L : dx;
 }
 
+// The first time at which a disk flying from (x, y) with velocity (vx, vy)
+// under gravity g could touch a glued disk (centres at x = k spacing, y = 0),
+// looked for up to t_cap; infinity if not before. Conservative advancement:
+// for the distance f(t) from a glued centre, f'' = (|r'|^2 - f'^2)/f + r.g/f >= -|g|,
+// so f(t0 + h) >= f(t0) + f'(t0) h - |g| h^2 / 2 holds from any t0, and the
+// first root of that bound is a time before which that glued disk cannot be
+// touched. Above the envelope y = d no glued disk can be touched until the
+// parabola comes back down to it. Each pass moves t to the earliest such
+// bound over the four nearest glued disks (the others are 2 spacings away
+// or more); passes stop once the bound is within a step of a touch.
+double first_base_touch(double x, double y, double vx, double vy, double g_x, double g_y, double spacing,
+                        double dt, double t_cap) {
+  constexpr double kReach = kDiameter + 1e-9;  // contact distance with a little room for round-off
+  const double g = std::sqrt(g_x * g_x + g_y * g_y);
+  double t = 0.0;
+  for (int pass = 0; pass < 48; ++pass) {
+    const double px = x + vx * t + 0.5 * g_x * t * t, py = y + vy * t + 0.5 * g_y * t * t;
+    const double ux = vx + g_x * t, uy = vy + g_y * t;
+    if (py > kReach) {  // above every glued disk: not before it comes back down to y = d
+      const double h = first_root(0.5 * g_y, uy, py - kReach);
+      if (!(t + h < t_cap)) return kInf;
+      t += h;
+      continue;  // (it is then at the envelope: the glued disks decide)
+    }
+    const double k0 = std::floor(px / spacing);
+    double h = first_root(-0.5 * g, -std::sqrt(ux * ux + uy * uy), 2.0 * spacing - kReach);  // the far ones
+    for (int c = -1; c <= 2; ++c) {
+      const double rx = px - (k0 + c) * spacing, ry = py;
+      const double f = std::sqrt(rx * rx + ry * ry);
+      if (!(f > kReach)) return t;  // touching now
+      h = std::min(h, first_root(-0.5 * g, (rx * ux + ry * uy) / f, f - kReach));
+    }
+    if (h < 0.25 * dt) return t;  // a touch within a step
+    t += h;
+    if (!(t < t_cap)) return kInf;
+  }
+  return t;
+}
+
 }  // namespace
 
 void FreeFlight::bind(const Setup& setup, State* state, const Accel* accel, Integrator* integrator, PairList* list) {
@@ -58,6 +97,9 @@ void FreeFlight::reset() {
   is_active_.assign(n, 1);
   touched_.assign(n, 0);
   retry_.assign(n, 0);
+  cause_of_.assign(n, WakeCause::base);
+  own_wake_.assign(n, kNever);
+  own_cause_.assign(n, WakeCause::base);
   n_free_ = 0;
   queue_ = {};
   full_rebuild_ = true;
@@ -71,6 +113,9 @@ void FreeFlight::reset() {
 void FreeFlight::restore() {
   const std::size_t n = state_->size();
   if (retry_.size() != n) retry_.assign(n, 0);
+  cause_of_.assign(n, WakeCause::base);
+  own_wake_.assign(n, kNever);
+  own_cause_.assign(n, WakeCause::base);
   const std::int64_t now = state_->step;
   for (std::size_t i = 0; i < n; ++i) {  // a damaged checkpoint must not send a disk back in time
     if (free_[i] != 0 && free_[i] != 1)
@@ -85,6 +130,7 @@ void FreeFlight::restore() {
   queue_ = {};
   for (std::size_t i = 0; i < n; ++i) {
     if (!free_[i]) continue;
+    own_limit(i, since_[i]);  // from the state it was first computed from
     is_active_[i] = 0;
     ++n_free_;
     queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
@@ -199,6 +245,7 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   State view;
   fill_view(view, s);
   list_->build(view);
+  ++counters_.list_builds;
   rebuild_adjacency();
   // New neighbours: every free disk's wake is computed afresh.
   for (std::size_t i = 0; i < free_.size(); ++i)
@@ -208,14 +255,15 @@ void FreeFlight::rebuild_list(std::int64_t s) {
     bool blocked = false;
     const std::int64_t w = horizon(i, s, blocked);
     if (blocked || w <= s) {  // due now: woken below with the others
-      set_wake(i, s);
+      set_wake(i, s, WakeCause::rebuild);
       continue;
     }
-    set_wake(i, w);
-    for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) set_wake(scratch_[k], s + scratch_[k + 1]);
+    set_wake(i, w, cause_);
+    for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2)
+      set_wake(scratch_[k], s + scratch_[k + 1], WakeCause::free_pair);
   }
   for (std::size_t i = 0; i < free_.size(); ++i)
-    if (free_[i] && wake_[i] <= s) wake(i, s);
+    if (free_[i] && wake_[i] <= s) wake(i, s, cause_of_[i]);
 }
 
 double FreeFlight::margin(std::size_t a, double speed_free) const {
@@ -229,6 +277,35 @@ double FreeFlight::margin(std::size_t a, double speed_free) const {
   return 1e-4 * kDiameter + 4.0 * dt * (va + speed_free) + 4.0 * dt * dt * aa;
 }
 
+namespace {
+std::int64_t to_steps(double time, double dt) {
+  const double k = std::floor(time / dt) - 1.0;  // one step short: round-off at the limit
+  return k > 1e15 ? FreeFlight::kNever : static_cast<std::int64_t>(k);
+}
+}  // namespace
+
+void FreeFlight::own_limit(std::size_t i, std::int64_t s) {
+  // The disk's own limits, which no other disk changes: its half of the box
+  // (crossings and wraps are found by stepping) and the base. Kept for its
+  // flight, so a rebuild of the pair list recomputes only the pair limits.
+  const double dt = setup_.dt, g_x = setup_.g[0], g_y = setup_.g[1];
+  double x, y, vx, vy;
+  kinematics(i, s, x, y, vx, vy);
+  const double x_f = setup_.x_f;
+  const double lo = x < x_f ? 0.0 : x_f, hi = x < x_f ? x_f : setup_.L;
+  double t = std::min(first_root(0.5 * g_x, vx, x - lo), first_root(-0.5 * g_x, -vx, hi - x));
+  own_cause_[i] = WakeCause::half_box;
+  if (setup_.base) {  // the first possible touch of a glued disk, looked for within the box limit
+    const double t_base = first_base_touch(x, y, vx, vy, g_x, g_y, setup_.base_spacing, dt, t);
+    if (t_base < t) {
+      t = t_base;
+      own_cause_[i] = WakeCause::base;
+    }
+  }
+  const std::int64_t k_own = to_steps(t, dt);
+  own_wake_[i] = k_own >= kNever ? kNever : s + k_own;
+}
+
 std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   // The last step up to which disk i, flying freely from step s, touches
   // nothing and needs nothing; pair limits with free neighbours go to scratch_
@@ -238,49 +315,20 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   const double dt = setup_.dt, g_x = setup_.g[0], g_y = setup_.g[1];
   double x, y, vx, vy;
   kinematics(i, s, x, y, vx, vy);
-  double t = kInf;
-  if (setup_.base) {
-    if (y > RoughBase::reach() + 1e-9) {
-      // Above the bumps' envelope y = d (no glued disk reaches higher): free
-      // until the parabola comes down to it.
-      t = first_root(0.5 * g_y, vy, y - RoughBase::reach() - 1e-9);
-    } else {
-      // Low between the bumps: free for as long as it cannot cover the gap to
-      // the nearest glued disk, at its speed growing under gravity (then the
-      // wake tests again).
-      const double spacing = setup_.base_spacing;
-      const double k0 = std::floor(x / spacing);
-      double gap2 = kInf;
-      for (int c = -1; c <= 2; ++c) {
-        const double rx = (k0 + c) * spacing - x;
-        gap2 = std::min(gap2, rx * rx + y * y);
-      }
-      const double gap = std::sqrt(gap2) - kDiameter - 1e-9;
-      const double speed = std::sqrt(vx * vx + vy * vy), g = std::sqrt(g_x * g_x + g_y * g_y);
-      if (!(gap > 0.0)) {
-        blocked = true;
-        return s;
-      }
-      t = first_root(-0.5 * g, -speed, gap);
-    }
-  }
-  // Its half of the box: crossings and wraps are found by stepping.
-  const double x_f = setup_.x_f;
-  const double lo = x < x_f ? 0.0 : x_f, hi = x < x_f ? x_f : setup_.L;
-  t = std::min(t, first_root(0.5 * g_x, vx, x - lo));
-  t = std::min(t, first_root(-0.5 * g_x, -vx, hi - x));
-  const auto to_steps = [dt](double time) -> std::int64_t {
-    const double k = std::floor(time / dt) - 1.0;  // one step short: round-off at the limit
-    return k > 1e15 ? kNever : static_cast<std::int64_t>(k);
-  };
-  std::int64_t k = to_steps(t);
+  if (!free_[i]) own_limit(i, s);  // a free disk keeps the one from its freeing
+  cause_ = own_cause_[i];
+  std::int64_t k = own_wake_[i] >= kNever ? kNever : own_wake_[i] - s;
   if (list_ && !adj_start_.empty()) {
     // The pair list's validity: a bound on the distance from the build position.
     const double L = setup_.L;
     const double speed = std::sqrt(vx * vx + vy * vy), g = std::sqrt(g_x * g_x + g_y * g_y);
     const double ex = wrap_dx(x - list_->x_ref()[i], L), ey = y - list_->y_ref()[i];
     const double d0 = std::sqrt(ex * ex + ey * ey);
-    k = std::min(k, to_steps(first_root(-0.5 * g, -speed, list_reach(speed) - d0)));
+    const std::int64_t k_list = to_steps(first_root(-0.5 * g, -speed, list_reach(speed) - d0), dt);
+    if (k_list < k) {
+      k = k_list;
+      cause_ = WakeCause::list;
+    }
     // Neighbours.
     const double reach2 = (kDiameter + 1e-6) * (kDiameter + 1e-6);
     for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) {
@@ -298,8 +346,11 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
       }
       const double wx = vxj - vx, wy = vyj - vy;  // straight lines relative to each other
       const double tij = first_root(wx * wx + wy * wy, 2.0 * (rx * wx + ry * wy), rx * rx + ry * ry - reach2);
-      const std::int64_t kij = to_steps(tij);
-      if (kij < k) k = kij;
+      const std::int64_t kij = to_steps(tij, dt);
+      if (kij < k) {
+        k = kij;
+        cause_ = WakeCause::free_pair;
+      }
       scratch_.push_back(j);
       scratch_.push_back(static_cast<std::uint32_t>(std::min<std::int64_t>(kij, 0xffffffffLL)));
     }
@@ -311,9 +362,10 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   return k >= kNever ? kNever : s + k;
 }
 
-void FreeFlight::set_wake(std::size_t i, std::int64_t w) {
+void FreeFlight::set_wake(std::size_t i, std::int64_t w, WakeCause why) {
   if (w >= wake_[i]) return;
   wake_[i] = w;
+  cause_of_[i] = why;
   queue_.push({w, static_cast<std::uint32_t>(i)});
 }
 
@@ -327,18 +379,19 @@ void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   free_[i] = 1;
   since_[i] = s;
   wake_[i] = kNever;
-  set_wake(i, w);
+  set_wake(i, w, cause_);
   is_active_[i] = 0;
   ++n_free_;
   active_dirty_ = true;
   ++counters_.frees;
   for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) {
     const std::uint32_t j = scratch_[k];
-    if (free_[j]) set_wake(j, s + scratch_[k + 1]);
+    if (free_[j]) set_wake(j, s + scratch_[k + 1], WakeCause::free_pair);
   }
 }
 
-void FreeFlight::wake(std::size_t i, std::int64_t s) {
+void FreeFlight::wake(std::size_t i, std::int64_t s, WakeCause why) {
+  ++counters_.wakes_by[static_cast<std::size_t>(why)];
   integrator_->advance_free(i, s - since_[i], setup_.dt, setup_.g);
   free_[i] = 0;
   wake_[i] = kNever;
@@ -367,7 +420,7 @@ void FreeFlight::wake_due(std::int64_t s) {
     }
     if (e.step > s) break;
     queue_.pop();
-    wake(e.disk, s);
+    wake(e.disk, s, cause_of_[e.disk]);
   }
   if (active_dirty_) rebuild_active();
 }
@@ -395,7 +448,7 @@ void FreeFlight::after_step(std::int64_t s) {
         kinematics(j, s, xj, yj, vxj, vyj);
         const double rx = wrap_dx(xj - xa, L), ry = yj - ya;
         const double reach = kDiameter + m_a + per_speed * (std::abs(vxj) + std::abs(vyj));  // |v|_1 >= |v|
-        if (rx * rx + ry * ry < reach * reach) wake(j, s);
+        if (rx * rx + ry * ry < reach * reach) wake(j, s, WakeCause::near_active);
       }
     }
   }

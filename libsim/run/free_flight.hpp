@@ -27,6 +27,7 @@
 // and the step only (never on the wall clock), disks are visited in index
 // order, and the schedule's arrays go into checkpoints.
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <queue>
 #include <span>
@@ -40,11 +41,27 @@
 
 namespace granflow::sim {
 
+// Why a free disk was woken: what ended its flight. The bench prints these so
+// a user sees which bound keeps disks stepped.
+enum class WakeCause : std::uint8_t {
+  base,         // came down to the bumps' envelope, or could have covered the gap to a bump
+  half_box,     // leaves its half of the box (crossing of x_f, wrap at 0 / L)
+  list,         // could have moved skin/2 from the pair list's build position
+  free_pair,    // could touch another free disk
+  near_active,  // an active disk came within the margin
+  rebuild,      // nothing free left after a rebuild of the pair list
+  count
+};
+inline constexpr const char* kWakeCauseNames[] = {"base", "half_box", "list", "free_pair", "near_active", "rebuild"};
+static_assert(std::size(kWakeCauseNames) == static_cast<std::size_t>(WakeCause::count));
+
 struct FlightCounters {
   std::int64_t active_disk_steps = 0;   // disk-steps integrated by stepping
   std::int64_t contact_disk_steps = 0;  // of those, disk-steps in contact
   std::int64_t frees = 0, wakes = 0;    // transitions
   std::int64_t clock_jumps = 0;         // jumps of the clock with no disk active
+  std::int64_t list_builds = 0;         // rebuilds of the pair list by the schedule
+  std::int64_t wakes_by[static_cast<std::size_t>(WakeCause::count)] = {};
 };
 
 class FreeFlight {
@@ -86,7 +103,7 @@ class FreeFlight {
   void after_step(std::int64_t s);
   // All free disks (wakes with no active disk), up to step s.
   void wake_due(std::int64_t s);
-  void wake(std::size_t i, std::int64_t s);
+  void wake(std::size_t i, std::int64_t s, WakeCause why);
 
   const FlightCounters& counters() const { return counters_; }
   FlightCounters& counters() { return counters_; }
@@ -100,9 +117,12 @@ class FreeFlight {
     std::uint32_t disk;
     bool operator>(const Event& o) const { return step != o.step ? step > o.step : disk > o.disk; }
   };
+  // Sets cause_ to the bound that ends the flight.
   std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked);
+  // Disk i's own limit (own_wake_, own_cause_) flying from its state at step s.
+  void own_limit(std::size_t i, std::int64_t s);
   void try_free(std::size_t i, std::int64_t s);
-  void set_wake(std::size_t i, std::int64_t w);
+  void set_wake(std::size_t i, std::int64_t w, WakeCause why);
   bool list_due() const;
   double list_reach(double speed) const;
   void rebuild_adjacency();
@@ -119,6 +139,13 @@ class FreeFlight {
   std::vector<std::int64_t> since_;   // step of the free disk's stored state (checkpointed)
   std::vector<std::int64_t> wake_;    // step after which it must be stepped (checkpointed)
   std::vector<std::int64_t> retry_;   // step of the next attempt to free it (checkpointed)
+  std::vector<WakeCause> cause_of_;   // what sets wake_ (counters only, not checkpointed)
+  // A free disk's own limit (its half of the box, the base) as a step, kept
+  // from its freeing; not checkpointed: restore() computes it again from the
+  // state at `since`, which is the state it was computed from.
+  std::vector<std::int64_t> own_wake_;
+  std::vector<WakeCause> own_cause_;
+  WakeCause cause_ = WakeCause::base;
   std::vector<std::uint8_t> is_active_, touched_;
   std::vector<std::uint32_t> active_;
   std::size_t n_free_ = 0;

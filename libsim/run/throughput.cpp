@@ -57,6 +57,10 @@ void add_shares(const Run& run, const FlightCounters& before, std::int64_t steps
   out.contact_share = static_cast<double>(now.contact_disk_steps - before.contact_disk_steps) / all;
   const double time = static_cast<double>(steps_timed) * run.scene().dt;
   out.events_per_time = static_cast<double>(now.frees + now.wakes - before.frees - before.wakes) / time;
+  out.wakes_by_per_time.clear();
+  for (std::size_t c = 0; c < std::size(now.wakes_by); ++c)
+    out.wakes_by_per_time.push_back(static_cast<double>(now.wakes_by[c] - before.wakes_by[c]) / time);
+  out.list_builds_per_time = static_cast<double>(now.list_builds - before.list_builds) / time;
 }
 
 Throughput time_windows(Run& run, const Scene& scene, std::int64_t steps, int repeats) {

@@ -25,6 +25,10 @@ struct Throughput {
   double stepped_share = 1.0;   // disk-steps integrated by stepping, of all
   double contact_share = -1.0;  // disk-steps in contact, of all (-1: not counted, step mode)
   double events_per_time = 0.0; // frees + wakes per unit of simulated time
+  // Wakes per unit of simulated time by what ended the flight (kWakeCauseNames
+  // order), and the schedule's rebuilds of the pair list per unit time.
+  std::vector<double> wakes_by_per_time;
+  double list_builds_per_time = 0.0;
   double median() const;
   double cpu_median() const;
   std::string composition;
