@@ -247,9 +247,13 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   list_->build(view);
   ++counters_.list_builds;
   rebuild_adjacency();
-  // New neighbours: every free disk's wake is computed afresh.
+  // New neighbours: every free disk's wake is computed afresh. Most come out
+  // as they were (the disk's own limit binds), and their queued events stay
+  // valid: only the changed ones are queued again, after the pass.
+  old_wake_.assign(wake_.begin(), wake_.end());
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i]) wake_[i] = kNever;
+  defer_queue_ = true;
   for (std::size_t i = 0; i < free_.size(); ++i) {
     if (!free_[i]) continue;
     bool blocked = false;
@@ -262,6 +266,9 @@ void FreeFlight::rebuild_list(std::int64_t s) {
     for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2)
       set_wake(scratch_[k], s + scratch_[k + 1], WakeCause::free_pair);
   }
+  defer_queue_ = false;
+  for (std::size_t i = 0; i < free_.size(); ++i)
+    if (free_[i] && wake_[i] != old_wake_[i]) queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i] && wake_[i] <= s) wake(i, s, cause_of_[i]);
 }
@@ -315,21 +322,12 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   const double dt = setup_.dt, g_x = setup_.g[0], g_y = setup_.g[1];
   double x, y, vx, vy;
   kinematics(i, s, x, y, vx, vy);
-  if (!free_[i]) own_limit(i, s);  // a free disk keeps the one from its freeing
-  cause_ = own_cause_[i];
-  std::int64_t k = own_wake_[i] >= kNever ? kNever : own_wake_[i] - s;
-  if (list_ && !adj_start_.empty()) {
-    // The pair list's validity: a bound on the distance from the build position.
-    const double L = setup_.L;
-    const double speed = std::sqrt(vx * vx + vy * vy), g = std::sqrt(g_x * g_x + g_y * g_y);
-    const double ex = wrap_dx(x - list_->x_ref()[i], L), ey = y - list_->y_ref()[i];
-    const double d0 = std::sqrt(ex * ex + ey * ey);
-    const std::int64_t k_list = to_steps(first_root(-0.5 * g, -speed, list_reach(speed) - d0), dt);
-    if (k_list < k) {
-      k = k_list;
-      cause_ = WakeCause::list;
-    }
-    // Neighbours.
+  const bool listed = list_ && !adj_start_.empty();
+  const double L = setup_.L, speed = std::sqrt(vx * vx + vy * vy);
+  // Neighbours first: an active one close by blocks the flight, and that is
+  // the usual reason a try fails, so the base's limit is not looked for then.
+  std::int64_t k_pairs = kNever;
+  if (listed) {
     const double reach2 = (kDiameter + 1e-6) * (kDiameter + 1e-6);
     for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) {
       const std::uint32_t j = adj_[e];
@@ -347,12 +345,27 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
       const double wx = vxj - vx, wy = vyj - vy;  // straight lines relative to each other
       const double tij = first_root(wx * wx + wy * wy, 2.0 * (rx * wx + ry * wy), rx * rx + ry * ry - reach2);
       const std::int64_t kij = to_steps(tij, dt);
-      if (kij < k) {
-        k = kij;
-        cause_ = WakeCause::free_pair;
-      }
+      k_pairs = std::min(k_pairs, kij);
       scratch_.push_back(j);
       scratch_.push_back(static_cast<std::uint32_t>(std::min<std::int64_t>(kij, 0xffffffffLL)));
+    }
+  }
+  if (!free_[i]) own_limit(i, s);  // a free disk keeps the one from its freeing
+  cause_ = own_cause_[i];
+  std::int64_t k = own_wake_[i] >= kNever ? kNever : own_wake_[i] - s;
+  if (listed) {
+    // The pair list's validity: a bound on the distance from the build position.
+    const double g = std::sqrt(g_x * g_x + g_y * g_y);
+    const double ex = wrap_dx(x - list_->x_ref()[i], L), ey = y - list_->y_ref()[i];
+    const double d0 = std::sqrt(ex * ex + ey * ey);
+    const std::int64_t k_list = to_steps(first_root(-0.5 * g, -speed, list_reach(speed) - d0), dt);
+    if (k_list < k) {
+      k = k_list;
+      cause_ = WakeCause::list;
+    }
+    if (k_pairs < k) {
+      k = k_pairs;
+      cause_ = WakeCause::free_pair;
     }
   }
   if (k < 0) {
@@ -366,7 +379,7 @@ void FreeFlight::set_wake(std::size_t i, std::int64_t w, WakeCause why) {
   if (w >= wake_[i]) return;
   wake_[i] = w;
   cause_of_[i] = why;
-  queue_.push({w, static_cast<std::uint32_t>(i)});
+  if (!defer_queue_) queue_.push({w, static_cast<std::uint32_t>(i)});
 }
 
 void FreeFlight::try_free(std::size_t i, std::int64_t s) {

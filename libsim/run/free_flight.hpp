@@ -154,6 +154,8 @@ class FreeFlight {
   std::vector<std::uint32_t> adj_start_, adj_;  // both directions of the pair list
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
   std::vector<std::uint32_t> scratch_;
+  std::vector<std::int64_t> old_wake_;  // rebuild_list's copy of wake_
+  bool defer_queue_ = false;            // set_wake leaves the queue to rebuild_list
   FlightCounters counters_;
 };
 
