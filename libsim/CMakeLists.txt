@@ -11,6 +11,7 @@ add_library(granflow_sim
   integrate/registry.cpp
   run/compose.cpp
   run/free_flight.cpp
+  run/flight_bounds.cpp
   run/run.cpp
   run/throughput.cpp
   study/accuracy.cpp

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,8 @@
 #include "libsim/core/errors.hpp"
 #include "libsim/io/checkpoint.hpp"
 #include "libsim/observe/energy.hpp"
+#include "libsim/core/random.hpp"
+#include "libsim/run/flight_bounds.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
 
@@ -144,4 +147,67 @@ TEST(FreeFlight, ACheckpointWithAFutureFreeStepIsRefused) {
         << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+// The first time the parabola from (x, y, vx, vy) comes within d of a glued
+// centre, by marching in steps of `h` (infinity if not before t_cap).
+double marched_base_touch(double x, double y, double vx, double vy, double g_x, double g_y, double spacing,
+                          double t_cap, double h) {
+  for (double t = 0.0; t < t_cap; t += h) {
+    const double px = x + vx * t + 0.5 * g_x * t * t, py = y + vy * t + 0.5 * g_y * t * t;
+    const double k0 = std::floor(px / spacing);
+    for (int c = -1; c <= 2; ++c) {
+      const double rx = px - (k0 + c) * spacing;
+      if (rx * rx + py * py < 1.0) return t;
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+// first_root: the first positive root of c + b t + a t^2 with c > 0.
+TEST(FlightBounds, FirstRootIsTheEarliestPositiveRoot) {
+  EXPECT_DOUBLE_EQ(sim::first_root(-0.5, 0.0, 2.0), 2.0);          // 2 - t^2/2: t = 2
+  EXPECT_DOUBLE_EQ(sim::first_root(1.0, -3.0, 2.0), 1.0);          // (t - 1)(t - 2)
+  EXPECT_DOUBLE_EQ(sim::first_root(0.0, -4.0, 2.0), 0.5);          // linear
+  EXPECT_TRUE(std::isinf(sim::first_root(1.0, 1.0, 2.0)));         // never reaches zero
+  EXPECT_TRUE(std::isinf(sim::first_root(1.0, -1.0, 1.0)));        // minimum 3/4 above zero
+  EXPECT_EQ(sim::first_root(1.0, 1.0, -1.0), 0.0);                 // already there
+  EXPECT_NEAR(sim::first_root(1e-12, -1.0, 1e-3), 1e-3, 1e-15);    // no cancellation at small a
+}
+
+// The base bound is never late: over random flights near the base (hops,
+// grazing runs between bumps, fast skims, bumps far apart), the predicted
+// touch is never after the first marched touch, and it is tight: for most
+// flights that touch it is within a few steps of it.
+TEST(FlightBounds, TheBaseTouchIsNeverLateAndRarelyEarly) {
+  sim::Random rng(7);
+  const double dt = 1e-4, h = 1e-5;
+  for (const double spacing : {1.002, 1.3}) {
+    int touched = 0, tight = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      const double sin_t = 0.1 + 0.4 * rng.uniform(), g_x = sin_t, g_y = -std::sqrt(1.0 - sin_t * sin_t);
+      const double x = 10.0 * rng.uniform(), vx = 8.0 * rng.uniform() - 2.0, vy = 4.0 * rng.uniform() - 2.0;
+      // Start clear of the bumps: above the envelope or between two of them.
+      double y = 0.9 + 2.0 * rng.uniform();
+      const double k0 = std::floor(x / spacing);
+      for (int c = -1; c <= 2; ++c) {
+        const double rx = x - (k0 + c) * spacing;
+        if (rx * rx + y * y < 1.0 + 1e-6) y = std::sqrt(1.0 + 1e-6 - rx * rx) + 1e-3;
+      }
+      const double t_cap = 3.0;
+      const double predicted = sim::first_base_touch(x, y, vx, vy, g_x, g_y, spacing, dt, t_cap);
+      const double marched = marched_base_touch(x, y, vx, vy, g_x, g_y, spacing, t_cap, h);
+      ASSERT_LE(predicted, marched + h) << "trial " << trial << ": x " << x << " y " << y << " v " << vx << ", " << vy;
+      if (std::isfinite(marched) && marched < t_cap - 0.1) {
+        ++touched;
+        tight += marched - predicted < 5.0 * dt;
+      }
+    }
+    EXPECT_GT(touched, 100) << "spacing " << spacing;
+    EXPECT_GT(tight, 0.9 * touched) << "spacing " << spacing << ": " << tight << " of " << touched;
+  }
 }
