@@ -1,6 +1,11 @@
 add_executable(granflow main.cpp cmd_run.cpp stop_signal.cpp cmd_bench.cpp cmd_info.cpp cmd_energy.cpp cmd_export.cpp cmd_picture.cpp picture.cpp mp4.cpp safe_read.cpp)
 target_link_libraries(granflow PRIVATE granflow::sim Boost::program_options)
 target_sources(granflow PRIVATE cmd_accuracy.cpp)
+# Stored states the bench starts from (datasets/states/README.md).
+target_compile_definitions(granflow PRIVATE
+  GRANFLOW_STATES_SOURCE="${PROJECT_SOURCE_DIR}/datasets/states"
+  GRANFLOW_STATES_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/granflow/states")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/states/ DESTINATION ${CMAKE_INSTALL_DATADIR}/granflow/states)
 # granflow analyze: needs libanalysis; its report library lives in libanalysis/report.
 if(TARGET granflow_analysis)
   add_subdirectory(${PROJECT_SOURCE_DIR}/libanalysis/report ${PROJECT_BINARY_DIR}/libanalysis/report)

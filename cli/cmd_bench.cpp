@@ -1,6 +1,7 @@
 // granflow bench: what each effect costs, in moving-particle-steps per second.
 #include <boost/program_options.hpp>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -47,11 +48,23 @@ struct FlightScene {
   std::vector<std::string> sets;
   double warmup;     // simulated time before timing
   long long steps;   // per window
+  const char* state = nullptr;  // a stored state in datasets/states/ to start from (initial.from)
 };
+
+// datasets/states/NAME in the source tree the binary was built from, else in an install.
+std::string stored_state(const char* name) {
+  for (const std::string dir : {GRANFLOW_STATES_SOURCE, GRANFLOW_STATES_INSTALLED}) {
+    const std::string path = dir + "/" + name;
+    if (std::ifstream(path).good()) return path;
+  }
+  return {};
+}
 const std::vector<FlightScene>& flight_scenes() {
   static const std::vector<FlightScene> s{
       {"fig2_rho1", "the default scene: fig. 2 at rho = 1, n 20 (uniform flow)", {}, 200.0, 200000},
       {"fig4_warmup", "L 1002, n 1000, all effects, from t = 20", {"scene.n_s=1000", "scene.n=1000"}, 20.0, 20000},
+      {"fig4_cluster", "fig4.ini at t = 2600: one cluster (datasets/states/fig4_clustered.h5), from 1 on",
+       {"scene.n_s=1000", "scene.n=1000", "scene.sin_theta=0.45"}, 1.0, 20000, "fig4_clustered.h5"},
       {"regime_B", "n 1, sin theta 0.125, u0 1: rolling with hops", {"scene.n=1", "scene.sin_theta=0.125", "initial.u0=1"},
        20.0, 2000000},
       {"regime_C", "n 1, sin theta 0.3, u0 3: accelerating", {"scene.n=1", "scene.sin_theta=0.3", "initial.u0=3"}, 20.0,
@@ -68,6 +81,14 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
     if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
     std::vector<std::string> sets = b.sets;
     sets.push_back(std::string("scene.name=") + b.name);
+    if (b.state) {
+      const std::string path = stored_state(b.state);
+      if (path.empty()) {
+        std::fprintf(stderr, "bench %s: skipped, datasets/states/%s not found\n", b.name, b.state);
+        continue;
+      }
+      sets.push_back("initial.from=" + path);
+    }
     const sim::Scene scene = sim::parse_scene_text("", b.name, sets);
     if (!json) std::fprintf(stderr, "bench %s ...\n", b.name);
     sim::Run warm(scene);

@@ -85,11 +85,15 @@ void check_restored(Run& run) {
       refuse(name, "holds " + std::to_string(size[name]) + " values where " + std::to_string(want) + " belong");
   };
   for (const auto& [name, k] : size) {
-    if (name.starts_with("state/") || name.starts_with("integrator/") || name.starts_with("flight/")) expect(name, n);
+    const bool frame = name == "flight/frame" || name == "flight/frame_step";  // the list's drift, not per disk
+    if (name.starts_with("state/") || name.starts_with("integrator/") || (name.starts_with("flight/") && !frame))
+      expect(name, n);
     if (name.starts_with("base/")) expect(name, 2 * n);  // two contact slots per disk
   }
   expect("pairs/x_ref", n);
   expect("pairs/y_ref", n);
+  expect("flight/frame", 2);
+  expect("flight/frame_step", 1);
   if (index.count("pairs/row_start")) {  // rows of neighbours j > i, each i's under row_start[i] .. row_start[i + 1]
     const auto& start = *index["pairs/row_start"];
     const auto& nbr = *index["pairs/neighbour"];
@@ -131,6 +135,8 @@ void check_restored(Run& run) {
 // requires the exact sizes.
 std::uint64_t most_values(const std::string& name, const Scene& sc) {
   const RecordBounds b = record_bounds(sc);
+  if (name == "flight/frame") return 2;
+  if (name == "flight/frame_step") return 1;
   if (name.starts_with("state/") || name.starts_with("integrator/") || name.starts_with("flight/") ||
       name == "pairs/x_ref" || name == "pairs/y_ref")
     return b.n;

@@ -20,6 +20,9 @@ double wrap_dx(double dx, double L) {
   return dx < -0.5 * L ? dx + L : dx;
 }
 
+// Any x difference folded into [-L/2, L/2] (a frame's drift may exceed L).
+double fold_dx(double dx, double L) { return dx - L * std::nearbyint(dx / L); }
+
 }  // namespace
 
 void FreeFlight::bind(const Setup& setup, State* state, const Accel* accel, Integrator* integrator, PairList* list) {
@@ -39,33 +42,50 @@ void FreeFlight::reset() {
   is_active_.assign(n, 1);
   touched_.assign(n, 0);
   retry_.assign(n, 0);
-  cause_of_.assign(n, WakeCause::base);
+  cause_of_.assign(n, 0);
   own_wake_.assign(n, kNever);
   own_cause_.assign(n, WakeCause::base);
   n_free_ = 0;
   queue_ = {};
   full_rebuild_ = true;
   rebuild_active();
+  set_frame(0.0, 0.0, state_->step);
   if (list_) {
     list_->build(*state_);
     rebuild_adjacency();
   }
 }
 
+void FreeFlight::set_frame(double ux, double uy, std::int64_t s) {
+  frame_u_.assign({ux, uy});
+  frame_step_.assign({s});
+}
+
+void FreeFlight::displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const {
+  const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
+  ex = fold_dx(x - list_->x_ref()[i] - frame_u_[0] * tau, setup_.L);
+  ey = y - list_->y_ref()[i] - frame_u_[1] * tau;
+}
+
 void FreeFlight::restore() {
   const std::size_t n = state_->size();
   if (retry_.size() != n) retry_.assign(n, 0);
-  cause_of_.assign(n, WakeCause::base);
   own_wake_.assign(n, kNever);
   own_cause_.assign(n, WakeCause::base);
   const std::int64_t now = state_->step;
   for (std::size_t i = 0; i < n; ++i) {  // a damaged checkpoint must not send a disk back in time
     if (free_[i] != 0 && free_[i] != 1)
       throw InputError("flight/free[" + std::to_string(i) + "] = " + std::to_string(free_[i]) + " is not 0 or 1 (damaged checkpoint)");
+    if (free_[i] && (cause_of_[i] < 0 || cause_of_[i] >= static_cast<std::int8_t>(WakeCause::count)))
+      throw InputError("flight/cause[" + std::to_string(i) + "] = " + std::to_string(cause_of_[i]) +
+                       " names no cause of a wake (damaged checkpoint)");
     if (free_[i] && (since_[i] < 0 || since_[i] > now || wake_[i] < now))
       throw InputError("flight/since or flight/wake of disk " + std::to_string(i + 1) +
                        " lies outside the run's present (damaged checkpoint)");
   }
+  if (frame_u_.size() != 2 || frame_step_.size() != 1 || !std::isfinite(frame_u_[0]) ||
+      !std::isfinite(frame_u_[1]) || frame_step_[0] < 0 || frame_step_[0] > now)
+    throw InputError("flight/frame or flight/frame_step is not a drift velocity and a past step (damaged checkpoint)");
   is_active_.assign(n, 1);
   touched_.assign(n, 0);
   n_free_ = 0;
@@ -84,9 +104,12 @@ void FreeFlight::restore() {
 
 void FreeFlight::collect_arrays(std::vector<NamedArray>& out) {
   out.push_back({"flight/free", &free_});
+  out.push_back({"flight/frame", &frame_u_});
+  out.push_back({"flight/frame_step", &frame_step_});
   out.push_back({"flight/since", &since_});
   out.push_back({"flight/wake", &wake_});
   out.push_back({"flight/retry", &retry_});
+  out.push_back({"flight/cause", &cause_of_});
 }
 
 void FreeFlight::rebuild_active() {
@@ -171,12 +194,12 @@ double FreeFlight::list_reach(double speed) const {
 bool FreeFlight::list_due() const {
   if (!list_) return false;
   if (list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return true;
-  const auto& xr = list_->x_ref();
-  const auto& yr = list_->y_ref();
-  const double L = setup_.L;
+  const double ux = frame_u_[0], uy = frame_u_[1];
   for (std::uint32_t i : active_) {
-    const double dx = wrap_dx(state_->x[i] - xr[i], L), dy = state_->y[i] - yr[i];
-    const double speed = std::abs(state_->vx[i]) + std::abs(state_->vy[i]);  // >= |v|: no square root per disk
+    double dx, dy;
+    displacement(i, state_->x[i], state_->y[i], state_->step, dx, dy);
+    // >= |v - u|: no square root per disk
+    const double speed = std::abs(state_->vx[i] - ux) + std::abs(state_->vy[i] - uy);
     const double reach = list_reach(speed);
     if (!(dx * dx + dy * dy < reach * reach) || reach <= 0.0) return true;  // NaN too
   }
@@ -186,6 +209,15 @@ bool FreeFlight::list_due() const {
 void FreeFlight::rebuild_list(std::int64_t s) {
   State view;
   fill_view(view, s);
+  // The list's frame drifts with the mean velocity: what invalidates a list is
+  // disks moving relative to one another, and in a flow they move together.
+  double ux = 0.0, uy = 0.0;
+  for (std::size_t i = 0; i < view.size(); ++i) {
+    ux += view.vx[i];
+    uy += view.vy[i];
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(view.size(), 1));
+  set_frame(ux / n, uy / n, s);
   list_->build(view);
   ++counters_.list_builds;
   rebuild_adjacency();
@@ -212,7 +244,7 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i] && wake_[i] != old_wake_[i]) queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
   for (std::size_t i = 0; i < free_.size(); ++i)
-    if (free_[i] && wake_[i] <= s) wake(i, s, cause_of_[i]);
+    if (free_[i] && wake_[i] <= s) wake(i, s, cause_of(i));
 }
 
 double FreeFlight::margin(std::size_t a, double speed_free) const {
@@ -296,11 +328,15 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   cause_ = own_cause_[i];
   std::int64_t k = own_wake_[i] >= kNever ? kNever : own_wake_[i] - s;
   if (listed) {
-    // The pair list's validity: a bound on the distance from the build position.
+    // The pair list's validity: a bound on the displacement from the build
+    // position relative to the list's frame (|e + w h + g h^2 / 2| with w the
+    // velocity relative to the frame).
     const double g = std::sqrt(g_x * g_x + g_y * g_y);
-    const double ex = wrap_dx(x - list_->x_ref()[i], L), ey = y - list_->y_ref()[i];
+    double ex, ey;
+    displacement(i, x, y, s, ex, ey);
     const double d0 = std::sqrt(ex * ex + ey * ey);
-    const std::int64_t k_list = to_steps(first_root(-0.5 * g, -speed, list_reach(speed) - d0), dt);
+    const double wx = vx - frame_u_[0], wy = vy - frame_u_[1], w = std::sqrt(wx * wx + wy * wy);
+    const std::int64_t k_list = to_steps(first_root(-0.5 * g, -w, list_reach(w) - d0), dt);
     if (k_list < k) {
       k = k_list;
       cause_ = WakeCause::list;
@@ -320,7 +356,7 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
 void FreeFlight::set_wake(std::size_t i, std::int64_t w, WakeCause why) {
   if (w >= wake_[i]) return;
   wake_[i] = w;
-  cause_of_[i] = why;
+  cause_of_[i] = static_cast<std::int8_t>(why);
   if (!defer_queue_) queue_.push({w, static_cast<std::uint32_t>(i)});
 }
 
@@ -375,7 +411,14 @@ void FreeFlight::wake_due(std::int64_t s) {
     }
     if (e.step > s) break;
     queue_.pop();
-    wake(e.disk, s, cause_of_[e.disk]);
+    if (cause_of(e.disk) == WakeCause::list && list_) {
+      // A free disk about to leave the list's reach: the list is rebuilt (with
+      // every disk where it is now) rather than the disk stepped; the rebuild
+      // computes every free disk's wake afresh and wakes those it must.
+      rebuild_list(s);
+      continue;
+    }
+    wake(e.disk, s, cause_of(e.disk));
   }
   if (active_dirty_) rebuild_active();
 }
@@ -385,7 +428,10 @@ void FreeFlight::after_step(std::int64_t s) {
   // the pair term keeps it by its own rule (skin/2); only the neighbour table
   // follows.
   if (n_free_ == 0 && list_) {
-    if (list_builds_seen_ != list_->builds()) rebuild_adjacency();
+    if (list_builds_seen_ != list_->builds()) {  // built by the pair term's own rule: a frame at rest
+      set_frame(0.0, 0.0, s);
+      rebuild_adjacency();
+    }
   } else if (list_due()) {
     rebuild_list(s);
   }

@@ -46,7 +46,7 @@ namespace granflow::sim {
 enum class WakeCause : std::uint8_t {
   base,         // came down to the bumps' envelope, or could have covered the gap to a bump
   half_box,     // leaves its half of the box (crossing of x_f, wrap at 0 / L)
-  list,         // could have moved skin/2 from the pair list's build position
+  list,         // could have moved skin/2 from the pair list's build position (the list is rebuilt, no wake)
   free_pair,    // could touch another free disk
   near_active,  // an active disk came within the margin
   rebuild,      // nothing free left after a rebuild of the pair list
@@ -125,6 +125,12 @@ class FreeFlight {
   void set_wake(std::size_t i, std::int64_t w, WakeCause why);
   bool list_due() const;
   double list_reach(double speed) const;
+  // The pair list is valid while every disk is within list_reach of its build
+  // position moved with the frame: x_ref + u (s - frame_step) dt. Any drift u
+  // common to all disks keeps that true (pair distances change only by the
+  // disks' displacements relative to one another).
+  void set_frame(double ux, double uy, std::int64_t s);
+  void displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const;
   void rebuild_adjacency();
   void rebuild_active();
   double margin(std::size_t active_disk, double speed_free) const;
@@ -139,7 +145,12 @@ class FreeFlight {
   std::vector<std::int64_t> since_;   // step of the free disk's stored state (checkpointed)
   std::vector<std::int64_t> wake_;    // step after which it must be stepped (checkpointed)
   std::vector<std::int64_t> retry_;   // step of the next attempt to free it (checkpointed)
-  std::vector<WakeCause> cause_of_;   // what sets wake_ (counters only, not checkpointed)
+  std::vector<double> frame_u_{0.0, 0.0};        // the pair list's frame: drift velocity (checkpointed)
+  std::vector<std::int64_t> frame_step_{0};      // and the step it was set (checkpointed)
+  // What sets wake_ (a WakeCause; checkpointed: a list event rebuilds the list
+  // where any other wakes the disk).
+  std::vector<std::int8_t> cause_of_;
+  WakeCause cause_of(std::size_t i) const { return static_cast<WakeCause>(cause_of_[i]); }
   // A free disk's own limit (its half of the box, the base) as a step, kept
   // from its freeing; not checkpointed: restore() computes it again from the
   // state at `since`, which is the state it was computed from.

@@ -149,6 +149,49 @@ TEST(FreeFlight, ACheckpointWithAFutureFreeStepIsRefused) {
   std::filesystem::remove_all(dir);
 }
 
+// The pair list's frame drifts with the mean velocity: a row of disks flying
+// together, fast, keeps its list for long (what invalidates a list is disks
+// moving relative to one another), where a list at rest would be rebuilt
+// every skin / (2 u) of time; and the flight is the stepped one.
+TEST(FreeFlight, AListDriftsWithTheFlowSoARowFlyingTogetherKeepsIt) {
+  const std::vector<std::string> row{"scene.n=6", "scene.n_s=40", "initial.layout=list",
+                                     "initial.x=3,4.5,6,7.5,9,10.5", "initial.y=60,60,60,60,60,60",
+                                     "initial.u=6,6,6,6,6,6", "initial.v=1,1,1,1,1,1", "scene.t_end=3"};
+  sim::Run step(with_mode(row, "step")), jump(with_mode(row, "jump"));
+  step.run(nullptr, {});
+  jump.run(nullptr, {});
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(jump.state().x[i], step.state().x[i], 1e-9);
+    EXPECT_NEAR(jump.state().y[i], step.state().y[i], 1e-9);
+  }
+  // At rest the list would last 0.15 / 6 = 0.025 of time: 120 builds in t = 3.
+  // Drifting, only the fall's common g t^2 / 2 moves the row off its frame.
+  EXPECT_LE(jump.free_flight()->counters().list_builds, 12);
+}
+
+// A damaged list frame in a checkpoint is refused by name.
+TEST(FreeFlight, ACheckpointWithADamagedListFrameIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / ("granflow-ff3-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "c.ckpt").string();
+  sim::Run first(with_mode(kFlow, "jump"));
+  first.advance(50000);
+  for (auto& a : first.checkpoint_arrays())
+    if (a.name == "flight/frame_step") (*std::get<std::vector<std::int64_t>*>(a.ref))[0] = 50000 + 3;
+  sim::write_checkpoint(path, first, 0);
+  sim::Run second(with_mode(kFlow, "jump"));
+  try {
+    sim::restore_checkpoint(path, second);
+    FAIL() << "restored";
+  } catch (const sim::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "flight/frame or flight/frame_step is not a drift velocity and a past step (damaged checkpoint)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 namespace {
 
 // The first time the parabola from (x, y, vx, vy) comes within d of a glued
