@@ -36,8 +36,10 @@ using sim::splitmix64;
 /// series meet independent ones, as a false-alarm rate over many series needs.
 [[nodiscard]] std::uint64_t data_seed(std::uint64_t seed, std::span<const double> x);
 
-/// xoshiro256** (Blackman & Vigna 2018), state filled by splitmix64(seed).
-/// uniform() is (next() >> 11) * 2^-53, in [0, 1).
+/// xoshiro256** (Blackman & Vigna 2018), state filled by splitmix64(seed):
+/// the engine's sim::Random (libsim/core/random.hpp), the one implementation,
+/// so a seed gives the same sequence here as there. uniform() is
+/// (next() >> 11) * 2^-53, in [0, 1).
 /// gsl() exposes the same generator as a gsl_rng so GSL's samplers
 /// (gsl_ran_gaussian_ziggurat, gsl_ran_poisson, ...) draw from it; their
 /// algorithms are fixed code, so the sequence stays fixed by the seed.
@@ -58,7 +60,7 @@ public:
   [[nodiscard]] const gsl_rng* gsl() const { return &view_; }
 
 private:
-  std::array<std::uint64_t, 4> s_{};
+  sim::Random gen_;
   gsl_rng view_{};
 };
 

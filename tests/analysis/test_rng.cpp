@@ -65,3 +65,19 @@ TEST(Rng, StreamSeedsAreFixedAndDistinct) {
   EXPECT_EQ(seen.size(), 40000u);
   EXPECT_NE(ga::stream_seed(1, 0), granflow::sim::derive_seed(1, 0));
 }
+
+// Rng is a thin user of the engine's generator (libsim/core/random.hpp): one
+// seed, one sequence, in both, and that sequence is the engine's pinned one
+// (tests/sim/test_random.cpp), so neither can drift from the other.
+TEST(Rng, IsTheEnginesSequence) {
+  ga::Rng r(1);
+  granflow::sim::Random e(1);
+  EXPECT_EQ(r.next(), 12966619160104079557ULL);
+  EXPECT_EQ(e.next(), 12966619160104079557ULL);
+  for (std::uint64_t seed : {0ULL, 7ULL, ~0ULL}) {
+    ga::Rng a(seed);
+    granflow::sim::Random b(seed);
+    for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.next(), b.next()) << "seed " << seed << " draw " << i;
+    EXPECT_EQ(a.uniform(), b.uniform());
+  }
+}
