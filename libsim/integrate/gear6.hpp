@@ -13,15 +13,7 @@ class Gear6 final : public Integrator {
   explicit Gear6(double c0 = kC0Velocity) : c0_(c0) {}
   std::string_view name() const override { return "gear6"; }
   int nominal_order() const override { return 5; }
-  void bind(std::span<const Channel> channels, std::size_t n) override;
-  void start() override;
-  void predict(double dt) override;
-  void correct(double dt) override;
-  void predict(double dt, const DiskRange& disks) override;
-  void correct(double dt, const DiskRange& disks) override;
-  bool in_free_flight(std::size_t i, std::span<const double> g, double dt) const override;
-  void enter_free_flight(std::size_t i) override;
-  std::vector<std::pair<std::string, std::vector<double>*>> own_arrays() override;
+  GRANFLOW_INTEGRATOR_OVERRIDES;
 
  private:
   double c0_;

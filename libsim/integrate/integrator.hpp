@@ -5,14 +5,16 @@
 // forces are to be evaluated), evaluates the forces, then correct(). One
 // virtual call each per step; the loops inside run over plain arrays.
 //
-// Adding an integrator is a new file with a class like these and one line in
-// the table of integrate/registry.cpp.
+// Adding an integrator is a new file with a class like these (its overrides
+// declared by GRANFLOW_INTEGRATOR_OVERRIDES) and one line in the table of
+// integrate/registry.cpp.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "libsim/state/disk_range.hpp"
@@ -63,6 +65,20 @@ class Integrator {
  protected:
   std::vector<Channel> channels_;
 };
+
+// The overrides every integrator of the registry declares, written once (its
+// .cpp defines them; name() and nominal_order() stay in the class, beside the
+// arrays it owns).
+#define GRANFLOW_INTEGRATOR_OVERRIDES                                                     \
+  void bind(std::span<const Channel> channels, std::size_t n) override;                   \
+  void start() override;                                                                  \
+  void predict(double dt) override;                                                       \
+  void correct(double dt) override;                                                       \
+  void predict(double dt, const DiskRange& disks) override;                               \
+  void correct(double dt, const DiskRange& disks) override;                               \
+  bool in_free_flight(std::size_t i, std::span<const double> g, double dt) const override; \
+  void enter_free_flight(std::size_t i) override;                                         \
+  std::vector<std::pair<std::string, std::vector<double>*>> own_arrays() override
 
 // Free flight from (q, v) for a time tau under constant acceleration g.
 inline void parabola(double& q, double& v, double g, double tau) {
