@@ -1,11 +1,13 @@
 #pragma once
 // The normal sub-models. F_n is the force on i along n = r_ij/|r_ij| (n points
 // from i to j), so a repulsive force is negative. docs/model.md, "Particles and
-// contacts"; the paper's eq. (2).
+// contacts"; the paper's eq. (2). A new law is a struct here and a row of
+// NormalLaws (contact/law_list.hpp says what the struct gives).
 #include <algorithm>
 #include <string_view>
 
 #include "libsim/contact/coefficients.hpp"
+#include "libsim/contact/law_list.hpp"
 
 namespace granflow::sim::contact {
 
@@ -13,6 +15,7 @@ namespace granflow::sim::contact {
 // outweigh the spring and F_n turns attractive; the paper keeps that.
 struct NormalPaper {
   static constexpr std::string_view name = "paper";
+  static constexpr std::string_view help = "F_n as written, may pull";
   static double force(const Coefficients& c, double overlap, double v_n) {
     return -c.k_n * overlap + c.eta_n * v_n;  // FLOPS: 3
   }
@@ -21,9 +24,14 @@ struct NormalPaper {
 // The same, clamped so the contact never pulls (F_n <= 0).
 struct NormalRepulsive {
   static constexpr std::string_view name = "repulsive";
+  static constexpr std::string_view help = "F_n clamped to push only";
+  using Linear = NormalPaper;  // the clamp acts only where the contact ends
   static double force(const Coefficients& c, double overlap, double v_n) {
     return std::min(-c.k_n * overlap + c.eta_n * v_n, 0.0);
   }
 };
+
+// model.normal: the first is the default.
+using NormalLaws = LawList<NormalPaper, NormalRepulsive>;
 
 }  // namespace granflow::sim::contact

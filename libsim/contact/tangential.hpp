@@ -4,46 +4,63 @@
 // by the rectangle rule, u_t += v_t dt, with v_t taken where the forces are
 // evaluated (the predicted state of gear3, the half-step velocity of Verlet).
 // A contact is born with u_t = 0 and its first step adds v_t dt, so u_t is the
-// integral of v_t from the step of touch-down (docs/model.md).
+// integral of v_t from the step of touch-down (docs/model.md). A new law is a
+// struct here and a row of TangentialLaws (contact/law_list.hpp).
 #include <cmath>
 #include <string_view>
 
 #include "libsim/contact/coefficients.hpp"
+#include "libsim/contact/law_list.hpp"
 
 namespace granflow::sim::contact {
 
 // No friction: no history, no torque; the kernels compile this branch away.
+// Not a choice of model.tangential: effects.friction = off selects it.
 struct TangentialNone {
   static constexpr std::string_view name = "none";
   static constexpr bool kFriction = false;
 };
 
+// The step both laws below share: u_t advanced, then the trial force h_t and
+// the Coulomb cap mu |F_n| it is held to.
+struct TangentialTrial {
+  double h_t, cap;
+};
+inline TangentialTrial tangential_trial(const Coefficients& c, double F_n, double v_t, double& u_t, double dt) {
+  u_t += v_t * dt;
+  return {c.k_t * u_t + c.eta_t * v_t, c.mu * std::abs(F_n)};
+}
+
 // As written: u_t keeps growing while the contact slides.
 struct TangentialPaper {
   static constexpr std::string_view name = "paper";
+  static constexpr std::string_view help = "u_t as written";
   static constexpr bool kFriction = true;
+  static constexpr bool kNeedsStiffness = false;
   static double force(const Coefficients& c, double F_n, double v_t, double& u_t, double dt) {
-    u_t += v_t * dt;
-    const double h_t = c.k_t * u_t + c.eta_t * v_t;
-    const double cap = c.mu * std::abs(F_n);
+    const auto [h_t, cap] = tangential_trial(c, F_n, v_t, u_t, dt);
     return std::abs(h_t) <= cap ? h_t : std::copysign(cap, h_t);
   }
 };
 
 // Luding's and LAMMPS's rule: when |h_t| exceeds mu|F_n|, u_t is reset so that
-// |h_t| = mu|F_n| exactly. Needs k_t > 0 (the scene checks it).
+// |h_t| = mu|F_n| exactly.
 struct TangentialCapped {
   static constexpr std::string_view name = "capped";
+  static constexpr std::string_view help = "u_t reset to the Coulomb cap, as LAMMPS";
   static constexpr bool kFriction = true;
+  static constexpr bool kNeedsStiffness = true;  // the reset divides by k_t: the scene refuses k_t = 0
+  using Linear = TangentialPaper;                // a sticking contact never reaches the cap
   static double force(const Coefficients& c, double F_n, double v_t, double& u_t, double dt) {
-    u_t += v_t * dt;
-    const double h_t = c.k_t * u_t + c.eta_t * v_t;
-    const double cap = c.mu * std::abs(F_n);
+    const auto [h_t, cap] = tangential_trial(c, F_n, v_t, u_t, dt);
     if (std::abs(h_t) <= cap) return h_t;
     const double F_t = std::copysign(cap, h_t);
     u_t = (F_t - c.eta_t * v_t) / c.k_t;
     return F_t;
   }
 };
+
+// model.tangential (with effects.friction on): the first is the default.
+using TangentialLaws = LawList<TangentialPaper, TangentialCapped>;
 
 }  // namespace granflow::sim::contact

@@ -57,6 +57,32 @@ void balance(Eigen::MatrixXd& m) {
 
 std::string g4(double x) { return sim::format_4g(x); }
 
+// e_n of one head-on collision under the normal law N (collision_e_n below).
+template <class N>
+double collision_e_n_of(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, double dt,
+                        double phase) {
+  // q = |r_ij| - d: contact while q < 0. Approach at unit speed (the linear law's
+  // e_n does not depend on it), touching down `phase` of a step into a step.
+  double q = phase * dt, v = -1.0, a = 0.0;
+  const Channel channel{&q, &v, &a};
+  integrator.bind(std::span(&channel, 1), 1);
+  integrator.start();
+  auto force = [&] {
+    if (q >= 0.0) return 0.0;
+    return -mode.inv_mass * N::force(c, -q, v);
+  };
+  bool touched = false;
+  const int max_steps = 100 + static_cast<int>(100.0 / (mode.omega0(c) * dt));
+  for (int k = 0; k < max_steps; ++k) {
+    integrator.predict(dt);
+    a = force();
+    integrator.correct(dt);
+    if (q < 0.0) touched = true;
+    else if (touched) return v;  // separated: outgoing speed over incoming speed 1
+  }
+  return touched ? 0.0 : 1.0;  // stuck (overdamped) or never touched (cannot happen from q = phase dt)
+}
+
 }  // namespace
 
 double ContactMode::omega0(const contact::Coefficients& c) const {
@@ -71,11 +97,14 @@ std::vector<ContactMode> contact_modes(const Scene& s) {
   const double spin = s.effects.spin_active() ? kRadius * kRadius * kInvInertia : 0.0;
   std::vector<ContactMode> out;
   const bool pairs = s.effects.pairs && s.n > 1, base = s.effects.base;
-  if (pairs) out.push_back({"free pair, normal", ModeKind::normal, 2.0 / kMass});
-  if (base) out.push_back({"disk on glued disk, normal", ModeKind::normal, 1.0 / kMass});
+  auto mode = [&](const char* name, ModeKind kind, double inv_mass) {
+    out.push_back({name, kind, inv_mass, s.normal, s.tangential});
+  };
+  if (pairs) mode("free pair, normal", ModeKind::normal, 2.0 / kMass);
+  if (base) mode("disk on glued disk, normal", ModeKind::normal, 1.0 / kMass);
   if (s.effects.friction && s.coefficients.mu > 0.0 && s.coefficients.k_t + s.coefficients.eta_t > 0.0) {
-    if (pairs) out.push_back({"free pair, tangential", ModeKind::tangential, 2.0 / kMass + 2.0 * spin});
-    if (base) out.push_back({"disk on glued disk, tangential", ModeKind::tangential, 1.0 / kMass + spin});
+    if (pairs) mode("free pair, tangential", ModeKind::tangential, 2.0 / kMass + 2.0 * spin);
+    if (base) mode("disk on glued disk, tangential", ModeKind::tangential, 1.0 / kMass + spin);
   }
   return out;
 }
@@ -94,18 +123,28 @@ StepMap one_step_map(Integrator& integrator, const ContactMode& mode, const cont
   if (tangential) slot.push_back(&u_t);
 
   StepMap map{dim, std::vector<double>(static_cast<std::size_t>(dim * dim), 0.0)};
-  for (int col = 0; col < dim; ++col) {
-    for (int k = 0; k < dim; ++k) *slot[k] = k == col ? 1.0 : 0.0;
-    integrator.predict(dt);
-    // The force where the integrator evaluates it (q = |r_ij| - d, so overlap = -q).
-    if (tangential) {
-      // No cap: the linearised sticking contact. u_t advances inside force().
-      a = -mode.inv_mass * contact::TangentialPaper::force(c, -std::numeric_limits<double>::max(), v, u_t, dt);
-    } else {
-      a = -mode.inv_mass * contact::NormalPaper::force(c, -q, v);
+  // The force where the integrator evaluates it (q = |r_ij| - d, so overlap = -q),
+  // of the law's linear part.
+  auto steps = [&](auto force) {
+    for (int col = 0; col < dim; ++col) {
+      for (int k = 0; k < dim; ++k) *slot[k] = k == col ? 1.0 : 0.0;
+      integrator.predict(dt);
+      a = -mode.inv_mass * force();
+      integrator.correct(dt);
+      for (int row = 0; row < dim; ++row) map.m[static_cast<std::size_t>(row * dim + col)] = *slot[row];
     }
-    integrator.correct(dt);
-    for (int row = 0; row < dim; ++row) map.m[static_cast<std::size_t>(row * dim + col)] = *slot[row];
+  };
+  if (tangential) {
+    contact::TangentialLaws::visit(mode.tangential.index, [&](auto law) {
+      // No cap: the linearised sticking contact. u_t advances inside force().
+      using T = contact::linear_of<decltype(law)>;
+      steps([&] { return T::force(c, -std::numeric_limits<double>::max(), v, u_t, dt); });
+    });
+  } else {
+    contact::NormalLaws::visit(mode.normal.index, [&](auto law) {
+      using N = contact::linear_of<decltype(law)>;
+      steps([&] { return N::force(c, -q, v); });
+    });
   }
   return map;
 }
@@ -147,33 +186,15 @@ double stability_bound(Integrator& integrator, const ContactMode& mode, const co
   return lo / w0;
 }
 
-double collision_e_n(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, bool repulsive,
-                     double dt, double phase) {
-  // q = |r_ij| - d: contact while q < 0. Approach at unit speed (the linear law's
-  // e_n does not depend on it), touching down `phase` of a step into a step.
-  double q = phase * dt, v = -1.0, a = 0.0;
-  const Channel channel{&q, &v, &a};
-  integrator.bind(std::span(&channel, 1), 1);
-  integrator.start();
-  auto force = [&] {
-    if (q >= 0.0) return 0.0;
-    const double F = repulsive ? contact::NormalRepulsive::force(c, -q, v) : contact::NormalPaper::force(c, -q, v);
-    return -mode.inv_mass * F;
-  };
-  bool touched = false;
-  const int max_steps = 100 + static_cast<int>(100.0 / (mode.omega0(c) * dt));
-  for (int k = 0; k < max_steps; ++k) {
-    integrator.predict(dt);
-    a = force();
-    integrator.correct(dt);
-    if (q < 0.0) touched = true;
-    else if (touched) return v;  // separated: outgoing speed over incoming speed 1
-  }
-  return touched ? 0.0 : 1.0;  // stuck (overdamped) or never touched (cannot happen from q = phase dt)
+double collision_e_n(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, double dt,
+                     double phase) {
+  return contact::NormalLaws::visit(mode.normal.index, [&](auto law) {
+    return collision_e_n_of<decltype(law)>(integrator, mode, c, dt, phase);
+  });
 }
 
-double collision_bound(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, bool repulsive,
-                       double up_to, int phases) {
+double collision_bound(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, double up_to,
+                       int phases) {
   const double w0 = mode.omega0(c);
   if (mode.kind != ModeKind::normal || !(w0 > 0.0)) return std::numeric_limits<double>::infinity();
   // A (nearly) elastic law returns e_n within round-off of 1 at any dt: "gains
@@ -182,7 +203,7 @@ double collision_bound(Integrator& integrator, const ContactMode& mode, const co
     return std::numeric_limits<double>::infinity();
   auto gains = [&](double x) {
     for (int k = 0; k < phases; ++k)
-      if (collision_e_n(integrator, mode, c, repulsive, x / w0, (k + 0.5) / phases) > 1.0) return true;
+      if (collision_e_n(integrator, mode, c, x / w0, (k + 0.5) / phases) > 1.0) return true;
     return false;
   };
   const double x_max = std::min(up_to * w0, kScanMax);
@@ -228,7 +249,7 @@ DtCheck check_dt(const Scene& scene) {
     auto integrator = make_integrator(scene.integrator);
     const double linear = stability_bound(*integrator, mode, c);
     out.dt_linear = std::min(out.dt_linear, linear);
-    const double collision = collision_bound(*integrator, mode, c, scene.normal == NormalModel::repulsive, linear);
+    const double collision = collision_bound(*integrator, mode, c, linear);
     const double bound = std::min(linear, collision);
     if (bound < out.dt_max) {
       out.dt_max = bound;

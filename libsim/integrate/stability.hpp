@@ -41,11 +41,15 @@ struct ContactMode {
   std::string name;  // e.g. "free pair, normal"
   ModeKind kind = ModeKind::normal;
   double inv_mass = 2.0;  // 1/m of the mode: 1/m_i + 1/m_j (+ R^2/I_i + R^2/I_j for a tangential mode with spin)
+  // The scene's laws (the default scene's unless set): F of the normal law, of
+  // its Linear part for the linear bound (contact/law_list.hpp), of the tangential one.
+  NormalModel normal = Scene().normal;
+  TangentialModel tangential = Scene().tangential;
   double omega0(const contact::Coefficients& c) const;  // sqrt(k inv_mass)
   double gamma(const contact::Coefficients& c) const;   // eta inv_mass / 2
 };
 
-// The modes a scene's contacts have (pairs, base, tangential with friction).
+// The modes a scene's contacts have (pairs, base, tangential with friction), with its laws.
 std::vector<ContactMode> contact_modes(const Scene& scene);
 
 // The one-step map of the integrator on the mode at dt, row-major, dim x dim;
@@ -68,13 +72,13 @@ double stability_bound(std::string_view integrator, const ContactMode& mode, con
 // (e_n > 1) at one of `phases` touch phases, searched from omega0 dt = 0.1 (a
 // collision resolved in 30 steps: e_n within a few per cent) up to `up_to`;
 // infinity if none below it, or if the law is nearly elastic (analytic e_n >
-// 0.99: then e_n ~ 1 +- round-off at any dt). `repulsive`: normal = repulsive.
-double collision_bound(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, bool repulsive,
-                       double up_to, int phases = 32);
+// 0.99: then e_n ~ 1 +- round-off at any dt). The force is the mode's normal law's.
+double collision_bound(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, double up_to,
+                       int phases = 32);
 // e_n of one head-on collision on a normal mode at dt, touching down a fraction
 // `phase` of a step after the step starts (0 <= phase < 1).
-double collision_e_n(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, bool repulsive,
-                     double dt, double phase);
+double collision_e_n(Integrator& integrator, const ContactMode& mode, const contact::Coefficients& c, double dt,
+                     double phase);
 
 enum class DtVerdict { ok, coarse, unstable };
 

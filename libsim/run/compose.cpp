@@ -1,7 +1,6 @@
 #include "libsim/run/compose.hpp"
 
 #include <type_traits>
-#include <variant>
 
 #include "libsim/contact/law.hpp"
 #include "libsim/core/errors.hpp"
@@ -13,22 +12,21 @@ namespace granflow::sim {
 
 namespace {
 
-using NormalChoice = std::variant<contact::NormalPaper, contact::NormalRepulsive>;
-using TangentialChoice = std::variant<contact::TangentialNone, contact::TangentialPaper, contact::TangentialCapped>;
-using SpinChoice = std::variant<std::false_type, std::true_type>;
-
-NormalChoice normal_of(const Scene& s) {
-  if (s.normal == NormalModel::repulsive) return contact::NormalRepulsive{};
-  return contact::NormalPaper{};
-}
-TangentialChoice tangential_of(const Scene& s) {
-  if (!s.effects.friction) return contact::TangentialNone{};
-  if (s.tangential == TangentialModel::capped) return contact::TangentialCapped{};
-  return contact::TangentialPaper{};
-}
-SpinChoice spin_of(const Scene& s) {
-  if (s.effects.spin_active()) return std::true_type{};
-  return std::false_type{};
+// f(law) with the scene's contact law: normal x tangential x spin, each read
+// off its list (contact/law_list.hpp), so a new law is instantiated here with
+// no edit. Without friction the tangential law is TangentialNone (no history).
+template <class F>
+void with_law(const Scene& s, F&& f) {
+  contact::NormalLaws::visit(s.normal.index, [&](auto normal) {
+    auto with_tangential = [&](auto tangential) {
+      using N = decltype(normal);
+      using T = decltype(tangential);
+      if (s.effects.spin_active()) f(contact::Law<N, T, true>{s.coefficients, s.dt});
+      else f(contact::Law<N, T, false>{s.coefficients, s.dt});
+    };
+    if (!s.effects.friction) with_tangential(contact::TangentialNone{});
+    else contact::TangentialLaws::visit(s.tangential.index, with_tangential);
+  });
 }
 
 }  // namespace
@@ -43,23 +41,20 @@ Composition compose(const Scene& scene) {
     out.gravity = g.get();
     out.terms.push_back(std::move(g));
   }
-  std::visit(
-      [&](auto normal, auto tangential, auto spin) {
-        using L = contact::Law<decltype(normal), decltype(tangential), decltype(spin)::value>;
-        const L law{scene.coefficients, scene.dt};
-        out.law_name = L::name();
-        if (scene.effects.base) {
-          out.terms.push_back(std::make_unique<BaseTerm<L>>(law, scene.base(), n));
-          out.base = out.terms.back().get();
-        }
-        if (scene.effects.pairs && n > 1) {
-          auto p = std::make_unique<PairTerm<L>>(law, scene.L(), scene.skin);
-          out.pair_list = &p->list();
-          out.pairs = p.get();
-          out.terms.push_back(std::move(p));
-        }
-      },
-      normal_of(scene), tangential_of(scene), spin_of(scene));
+  with_law(scene, [&](const auto& law) {
+    using L = std::decay_t<decltype(law)>;
+    out.law_name = L::name();
+    if (scene.effects.base) {
+      out.terms.push_back(std::make_unique<BaseTerm<L>>(law, scene.base(), n));
+      out.base = out.terms.back().get();
+    }
+    if (scene.effects.pairs && n > 1) {
+      auto p = std::make_unique<PairTerm<L>>(law, scene.L(), scene.skin);
+      out.pair_list = &p->list();
+      out.pairs = p.get();
+      out.terms.push_back(std::move(p));
+    }
+  });
   return out;
 }
 

@@ -2,12 +2,14 @@
 
 #include <boost/program_options.hpp>
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "libsim/core/did_you_mean.hpp"
 #include "libsim/core/errors.hpp"
@@ -111,6 +113,64 @@ std::string integrator_names() {
   return s;
 }
 
+// One row of a choice key's table: the value's name in scene files, its line
+// of help, the value. Parsing, the stored text, the error message and the
+// help all read the one table of each key.
+template <class V>
+struct Choice {
+  std::string_view name;
+  std::string_view help;
+  V value;
+};
+
+// A law list's table, in the list's order (contact/law_list.hpp).
+template <class List, std::size_t... I>
+constexpr auto law_rows(std::index_sequence<I...>) {
+  return std::array{Choice<LawChoice<List>>{List::names[I], List::helps[I], LawChoice<List>{I}}...};
+}
+template <class List>
+constexpr auto law_rows() {
+  return law_rows<List>(std::make_index_sequence<List::size>{});
+}
+
+constexpr auto kNormals = law_rows<contact::NormalLaws>();
+constexpr auto kTangentials = law_rows<contact::TangentialLaws>();
+constexpr std::array kLayouts{
+    Choice<Layout>{"paper", "the paper's eqs. for x_i(0), y_i(0)", Layout::paper},
+    Choice<Layout>{"list", "x, y, u, v, omega below", Layout::list},
+};
+constexpr std::array kFreeFlights{
+    Choice<FreeFlightMode>{"jump",
+                           "a disk that touches nothing is carried along its parabola in one jump, docs/performance.md",
+                           FreeFlightMode::jump},
+    Choice<FreeFlightMode>{"step", "every disk stepped every step", FreeFlightMode::step},
+};
+
+template <const auto& Rows>
+auto parse_choice(std::string_view raw, const std::string& where) {
+  const auto t = trim(raw);
+  for (const auto& r : Rows)
+    if (r.name == t) return r.value;
+  std::string names;  // "a or b", "a, b or c"
+  for (std::size_t k = 0; k < Rows.size(); ++k)
+    names += (k == 0 ? "" : k + 1 == Rows.size() ? " or " : ", ") + std::string(Rows[k].name);
+  bad(where, raw, "must be " + names);
+}
+
+template <const auto& Rows, class V>
+std::string_view name_of(V value) {
+  for (const auto& r : Rows)
+    if (r.value == value) return r.name;
+  return "?";  // not reached: each table is written with its enum (or made from its law list)
+}
+
+template <const auto& Rows>
+std::vector<ChoiceText> texts_of() {
+  std::vector<ChoiceText> out;
+  for (const auto& r : Rows) out.push_back({r.name, r.help});
+  return out;
+}
+
 #define GF_REAL(field) \
   [](Scene& s, std::string_view v, const std::string& w) { s.field = parse_real(v, w); }, \
       [](const Scene& s) { return fmt(s.field); }
@@ -120,22 +180,16 @@ std::string integrator_names() {
 #define GF_LIST(field) \
   [](Scene& s, std::string_view v, const std::string& w) { s.field = parse_reals(v, w); }, \
       [](const Scene& s) { return fmt_list(s.field); }
-
-// The contact coefficients' defaults as `granflow keys` shows them, formatted
-// from contact::Coefficients: the numbers are written once, in
-// contact/coefficients.hpp (defined before kKeywords, which views them).
-struct CoefficientTexts {
-  std::string k_n, k_t, eta_n, eta_t, mu;
-};
-const CoefficientTexts kCoefficientDefaults = [] {
-  const contact::Coefficients c;
-  return CoefficientTexts{fmt(c.k_n), fmt(c.k_t), fmt(c.eta_n), fmt(c.eta_t), fmt(c.mu)};
-}();
+#define GF_CHOICE(field, rows) \
+  "", [](Scene& s, std::string_view v, const std::string& w) { s.field = parse_choice<rows>(v, w); }, \
+      [](const Scene& s) { return std::string(name_of<rows>(s.field)); }, &texts_of<rows>
+// A default that is a rule of other keys (n and flux_x), shown as none.
+#define GF_NO_DEFAULT nullptr, [] { return std::string(); }
 
 // The one table of scene keywords. Defaults are the paper's (Table 1, the
-// fig. 2 set-up at rho = 1).
+// fig. 2 set-up at rho = 1), written in Scene; keyword_default() reads them back.
 const Keyword kKeywords[] = {
-    {"scene", "name", "default", "a label for this scene, stored in the run file",
+    {"scene", "name", "a label for this scene, stored in the run file",
      [](Scene& s, std::string_view v, const std::string& w) {
        // scene_text() must read back: INI has no escape for a comment or a line break.
        for (unsigned char ch : trim(v))
@@ -143,73 +197,53 @@ const Keyword kKeywords[] = {
        s.name = std::string(trim(v));
      },
      [](const Scene& s) { return s.name; }},
-    {"scene", "n_s", "20", "number of glued base disks; L = (1 + 2 epsilon) d n_s",
+    {"scene", "n_s", "number of glued base disks; L = (1 + 2 epsilon) d n_s",
      [](Scene& s, std::string_view v, const std::string& w) {
        const std::int64_t k = parse_int(v, w);
        if (k < 1 || k > 100000000) bad(w, v, "must be between 1 and 1e8");
        s.n_s = static_cast<int>(k);
      },
      [](const Scene& s) { return fmt(std::int64_t{s.n_s}); }},
-    {"scene", "n", "", "number of moving disks (give n or rho)",
+    {"scene", "n", "number of moving disks (give n or rho)",
      [](Scene& s, std::string_view v, const std::string& w) { s.n_given = parse_int(v, w); },
-     [](const Scene& s) { return fmt(s.n); }},
-    {"scene", "rho", "1.0", "density n / L (give n or rho); n = round(rho L)",
+     [](const Scene& s) { return fmt(s.n); }, GF_NO_DEFAULT},
+    {"scene", "rho", "density n / L (give n or rho); n = round(rho L)",
      [](Scene& s, std::string_view v, const std::string& w) { s.rho_given = parse_real(v, w); },
-     [](const Scene& s) { return fmt(s.rho()); }},  // the density the disks have: n / L
-    {"scene", "sin_theta", "0.45", "sine of the slope angle; g = (sin theta, -cos theta)", GF_REAL(sin_theta)},
-    {"scene", "alpha", "3", "spread of initial heights: y_i(0) = (1 + 2 epsilon) d + alpha xi_i", GF_REAL(alpha)},
-    {"scene", "seed", "1", "seed of the initial condition (granflow's own generator)",
+     [](const Scene& s) { return fmt(s.rho()); },  // the density the disks have: n / L
+     nullptr, [] { return fmt(Scene::kDefaultRho); }},
+    {"scene", "sin_theta", "sine of the slope angle; g = (sin theta, -cos theta)", GF_REAL(sin_theta)},
+    {"scene", "alpha", "spread of initial heights: y_i(0) = (1 + 2 epsilon) d + alpha xi_i", GF_REAL(alpha)},
+    {"scene", "seed", "seed of the initial condition (granflow's own generator)",
      [](Scene& s, std::string_view v, const std::string& w) {
        const std::int64_t k = parse_int(v, w);
        if (k < 0) bad(w, v, "must be a whole number >= 0");
        s.seed = static_cast<std::uint64_t>(k);
      },
      [](const Scene& s) { return std::to_string(s.seed); }},
-    {"scene", "t_end", "100", "simulated time to run", GF_REAL(t_end)},
-    {"scene", "dt", "1e-4", "time step", GF_REAL(dt)},
-    {"model", "k_n", kCoefficientDefaults.k_n, "normal spring constant", GF_REAL(coefficients.k_n)},
-    {"model", "k_t", kCoefficientDefaults.k_t, "tangential spring constant", GF_REAL(coefficients.k_t)},
-    {"model", "eta_n", kCoefficientDefaults.eta_n, "normal damping", GF_REAL(coefficients.eta_n)},
-    {"model", "eta_t", kCoefficientDefaults.eta_t, "tangential damping", GF_REAL(coefficients.eta_t)},
-    {"model", "mu", kCoefficientDefaults.mu, "Coulomb friction coefficient", GF_REAL(coefficients.mu)},
-    {"model", "epsilon", "0.001", "half gap of the base: glued disks 2 epsilon d apart", GF_REAL(epsilon)},
-    {"model", "normal", "paper", "paper (F_n as written, may pull) | repulsive (F_n clamped to push only)",
-     [](Scene& s, std::string_view v, const std::string& w) {
-       const auto t = trim(v);
-       if (t == "paper") s.normal = NormalModel::paper;
-       else if (t == "repulsive") s.normal = NormalModel::repulsive;
-       else bad(w, v, "must be paper or repulsive");
-     },
-     [](const Scene& s) { return std::string(to_string(s.normal)); }},
-    {"model", "tangential", "paper", "paper (u_t as written) | capped (u_t reset to the Coulomb cap, as LAMMPS)",
-     [](Scene& s, std::string_view v, const std::string& w) {
-       const auto t = trim(v);
-       if (t == "paper") s.tangential = TangentialModel::paper;
-       else if (t == "capped") s.tangential = TangentialModel::capped;
-       else bad(w, v, "must be paper or capped");
-     },
-     [](const Scene& s) { return std::string(to_string(s.tangential)); }},
-    {"model", "integrator", "gear3", "time integrator (see `granflow integrators`)",
+    {"scene", "t_end", "simulated time to run", GF_REAL(t_end)},
+    {"scene", "dt", "time step", GF_REAL(dt)},
+    {"model", "k_n", "normal spring constant", GF_REAL(coefficients.k_n)},
+    {"model", "k_t", "tangential spring constant", GF_REAL(coefficients.k_t)},
+    {"model", "eta_n", "normal damping", GF_REAL(coefficients.eta_n)},
+    {"model", "eta_t", "tangential damping", GF_REAL(coefficients.eta_t)},
+    {"model", "mu", "Coulomb friction coefficient", GF_REAL(coefficients.mu)},
+    {"model", "epsilon", "half gap of the base: glued disks 2 epsilon d apart", GF_REAL(epsilon)},
+    {"model", "normal", GF_CHOICE(normal, kNormals)},
+    {"model", "tangential", GF_CHOICE(tangential, kTangentials)},
+    {"model", "integrator", "time integrator (see `granflow integrators`)",
      [](Scene& s, std::string_view v, const std::string& w) {
        const auto t = trim(v);
        if (!make_integrator(t)) bad(w, v, "unknown integrator; known: " + integrator_names());
        s.integrator = std::string(t);
      },
      [](const Scene& s) { return s.integrator; }},
-    {"effects", "gravity", "on", "gravity g (sin theta, -cos theta)", GF_SWITCH(gravity)},
-    {"effects", "base", "on", "contacts with the rough base", GF_SWITCH(base)},
-    {"effects", "pairs", "on", "contacts between moving disks", GF_SWITCH(pairs)},
-    {"effects", "friction", "on", "tangential forces (off: no history kept, no spin)", GF_SWITCH(friction)},
-    {"effects", "spin", "on", "rotation of the disks (needs friction)", GF_SWITCH(spin)},
-    {"initial", "layout", "paper", "paper (the paper's eqs. for x_i(0), y_i(0)) | list (x, y, u, v, omega below)",
-     [](Scene& s, std::string_view v, const std::string& w) {
-       const auto t = trim(v);
-       if (t == "paper") s.layout = Layout::paper;
-       else if (t == "list") s.layout = Layout::list;
-       else bad(w, v, "must be paper or list");
-     },
-     [](const Scene& s) { return std::string(s.layout == Layout::paper ? "paper" : "list"); }},
-    {"initial", "from", "",
+    {"effects", "gravity", "gravity g (sin theta, -cos theta)", GF_SWITCH(gravity)},
+    {"effects", "base", "contacts with the rough base", GF_SWITCH(base)},
+    {"effects", "pairs", "contacts between moving disks", GF_SWITCH(pairs)},
+    {"effects", "friction", "tangential forces (off: no history kept, no spin)", GF_SWITCH(friction)},
+    {"effects", "spin", "rotation of the disks (needs friction)", GF_SWITCH(spin)},
+    {"initial", "layout", GF_CHOICE(layout, kLayouts)},
+    {"initial", "from",
      "a finished run file: start from its final positions, velocities and spins (same n; x scaled to this L)",
      [](Scene& s, std::string_view v, const std::string& w) {
        // Absolute: the scene text in the run file must still name it when resumed from elsewhere.
@@ -219,16 +253,16 @@ const Keyword kKeywords[] = {
        s.initial_from = t.empty() ? std::string() : std::filesystem::absolute(std::string(t)).lexically_normal().string();
      },
      [](const Scene& s) { return s.initial_from; }},
-    {"initial", "u0", "0", "paper layout: initial x velocity of every disk", GF_REAL(u0)},
-    {"initial", "v0", "0", "paper layout: initial y velocity of every disk", GF_REAL(v0)},
-    {"initial", "omega0", "0", "paper layout: initial spin of every disk", GF_REAL(omega0)},
-    {"initial", "x", "", "list layout: comma-separated x of each disk", GF_LIST(list_x)},
-    {"initial", "y", "", "list layout: y of each disk", GF_LIST(list_y)},
-    {"initial", "u", "", "list layout: x velocity of each disk (default 0)", GF_LIST(list_u)},
-    {"initial", "v", "", "list layout: y velocity of each disk (default 0)", GF_LIST(list_v)},
-    {"initial", "omega", "", "list layout: spin of each disk (default 0)", GF_LIST(list_omega)},
-    {"output", "energy_every", "1", "interval in time of mean E(t) and E_i(t)", GF_REAL(energy_every)},
-    {"output", "track", "1", "particles whose E_i(t) is recorded (1-based, comma-separated; empty: none)",
+    {"initial", "u0", "paper layout: initial x velocity of every disk", GF_REAL(u0)},
+    {"initial", "v0", "paper layout: initial y velocity of every disk", GF_REAL(v0)},
+    {"initial", "omega0", "paper layout: initial spin of every disk", GF_REAL(omega0)},
+    {"initial", "x", "list layout: comma-separated x of each disk", GF_LIST(list_x)},
+    {"initial", "y", "list layout: y of each disk", GF_LIST(list_y)},
+    {"initial", "u", "list layout: x velocity of each disk (default 0)", GF_LIST(list_u)},
+    {"initial", "v", "list layout: y velocity of each disk (default 0)", GF_LIST(list_v)},
+    {"initial", "omega", "list layout: spin of each disk (default 0)", GF_LIST(list_omega)},
+    {"output", "energy_every", "interval in time of mean E(t) and E_i(t)", GF_REAL(energy_every)},
+    {"output", "track", "particles whose E_i(t) is recorded (1-based, comma-separated; empty: none)",
      [](Scene& s, std::string_view v, const std::string& w) {
        s.track.clear();
        for (double d : parse_reals(v, w)) {
@@ -245,37 +279,30 @@ const Keyword kKeywords[] = {
        }
        return o;
      }},
-    {"output", "flux_x", "", "x of the plane whose crossings are recorded (default L/2)",
+    {"output", "flux_x", "x of the plane whose crossings are recorded (default L/2)",
      [](Scene& s, std::string_view v, const std::string& w) {
        if (trim(v).empty()) s.flux_x.reset();
        else s.flux_x = parse_real(v, w);
      },
-     [](const Scene& s) { return fmt(s.flux_plane()); }},
-    {"output", "snapshot_every", "10", "interval in time of snapshots of all disks (0: none)", GF_REAL(snapshot_every)},
-    {"output", "checkpoint_every", "0", "interval in simulated time of checkpoints (0: none)", GF_REAL(checkpoint_every)},
-    {"output", "checkpoint_wall", "60", "wall-clock seconds between checkpoints (0: none)", GF_REAL(checkpoint_wall)},
-    {"output", "thermo_every", "0",
+     [](const Scene& s) { return fmt(s.flux_plane()); }, GF_NO_DEFAULT},
+    {"output", "snapshot_every", "interval in time of snapshots of all disks (0: none)", GF_REAL(snapshot_every)},
+    {"output", "checkpoint_every", "interval in simulated time of checkpoints (0: none)", GF_REAL(checkpoint_every)},
+    {"output", "checkpoint_wall", "wall-clock seconds between checkpoints (0: none)", GF_REAL(checkpoint_wall)},
+    {"output", "thermo_every",
      "interval in time of thermo rows (t, mean E, mean velocity, granular temperature, contacts) in thermo/ (0: none)",
      GF_REAL(thermo_every)},
-    {"stop", "mean_E_above", "0", "stop the run when mean E exceeds this (0: never)", GF_REAL(stop_mean_E_above)},
-    {"stop", "mean_E_below", "0", "stop the run when mean E falls below this (0: never)", GF_REAL(stop_mean_E_below)},
-    {"stop", "below_after", "10", "the mean_E_below test applies from this time on", GF_REAL(stop_below_after)},
-    {"numerics", "skin", "0.3", "Verlet-list skin: pairs closer than d + skin are listed", GF_REAL(skin)},
-    {"numerics", "free_flight", "step",
-     "jump (a disk that touches nothing is carried along its parabola in one jump, docs/performance.md) | step "
-     "(every disk stepped every step)",
-     [](Scene& s, std::string_view v, const std::string& w) {
-       const auto t = trim(v);
-       if (t == "jump") s.free_flight = FreeFlightMode::jump;
-       else if (t == "step") s.free_flight = FreeFlightMode::step;
-       else bad(w, v, "must be jump or step");
-     },
-     [](const Scene& s) { return std::string(to_string(s.free_flight)); }},
+    {"stop", "mean_E_above", "stop the run when mean E exceeds this (0: never)", GF_REAL(stop_mean_E_above)},
+    {"stop", "mean_E_below", "stop the run when mean E falls below this (0: never)", GF_REAL(stop_mean_E_below)},
+    {"stop", "below_after", "the mean_E_below test applies from this time on", GF_REAL(stop_below_after)},
+    {"numerics", "skin", "Verlet-list skin: pairs closer than d + skin are listed", GF_REAL(skin)},
+    {"numerics", "free_flight", GF_CHOICE(free_flight, kFreeFlights)},
 };
 
 #undef GF_REAL
 #undef GF_SWITCH
 #undef GF_LIST
+#undef GF_CHOICE
+#undef GF_NO_DEFAULT
 
 std::string full_key(const Keyword& k) { return std::string(k.section) + "." + std::string(k.key); }
 
@@ -293,9 +320,24 @@ const Keyword* find_keyword(std::string_view fk) {
   return nullptr;
 }
 
-std::string_view to_string(FreeFlightMode m) { return m == FreeFlightMode::jump ? "jump" : "step"; }
-std::string_view to_string(NormalModel m) { return m == NormalModel::paper ? "paper" : "repulsive"; }
-std::string_view to_string(TangentialModel m) { return m == TangentialModel::paper ? "paper" : "capped"; }
+std::string_view to_string(NormalModel m) { return name_of<kNormals>(m); }
+std::string_view to_string(TangentialModel m) { return name_of<kTangentials>(m); }
+std::string_view to_string(FreeFlightMode m) { return name_of<kFreeFlights>(m); }
+std::string_view to_string(Layout m) { return name_of<kLayouts>(m); }
+
+std::string keyword_default(const Keyword& k) {
+  if (k.shown_default) return k.shown_default();
+  static const Scene defaults = parse_scene_text("", "the built-in default scene");
+  return k.get(defaults);
+}
+
+std::string keyword_doc(const Keyword& k) {
+  if (!k.choices) return std::string(k.doc);
+  std::string values;
+  for (const ChoiceText& c : k.choices())
+    values += (values.empty() ? "" : " | ") + std::string(c.name) + " (" + std::string(c.help) + ")";
+  return k.doc.empty() ? values : std::string(k.doc) + ": " + values;
+}
 
 std::int64_t Scene::every_steps(double interval) const {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
@@ -400,7 +442,7 @@ void validate(Scene& s) {
     s.n = *s.n_given;
     require(s.n >= 1, "scene.n", std::to_string(s.n), "must be at least 1");
   } else {
-    const double rho = s.rho_given ? *s.rho_given : 1.0;
+    const double rho = s.rho_given ? *s.rho_given : Scene::kDefaultRho;
     require(rho > 0.0, "scene.rho", v(rho), "must be positive");
     require(rho * L < 1e8, "scene.rho", v(rho), "gives more than 1e8 disks");
     s.n = std::llround(rho * L);
@@ -419,8 +461,10 @@ void validate(Scene& s) {
   require(c.eta_n >= 0.0, "model.eta_n", v(c.eta_n), "must be >= 0");
   require(c.eta_t >= 0.0, "model.eta_t", v(c.eta_t), "must be >= 0");
   require(c.mu >= 0.0, "model.mu", v(c.mu), "must be >= 0");
-  require(!(s.tangential == TangentialModel::capped && s.effects.friction && c.k_t <= 0.0), "model.k_t", v(c.k_t),
-          "must be positive with tangential = capped");
+  const bool needs_k_t =
+      contact::TangentialLaws::visit(s.tangential.index, [](auto law) { return decltype(law)::kNeedsStiffness; });
+  if (needs_k_t && s.effects.friction)
+    require(c.k_t > 0.0, "model.k_t", v(c.k_t), "must be positive with tangential = " + std::string(to_string(s.tangential)));
   require(s.epsilon >= 0.0 && s.epsilon < 1.0, "model.epsilon", v(s.epsilon), "must be in [0, 1)");
   require(s.skin > 0.0 && s.skin <= 10.0, "numerics.skin", v(s.skin), "must be in (0, 10]");
   require(s.energy_every > 0.0, "output.energy_every", v(s.energy_every), "must be positive");
@@ -480,7 +524,8 @@ std::string keywords_help() {
     }
     std::string line = "  " + std::string(k.key);
     line.resize(20, ' ');
-    out += line + std::string(k.doc) + (k.default_value.empty() ? "" : " (default " + std::string(k.default_value) + ")") + "\n";
+    const std::string d = keyword_default(k);
+    out += line + keyword_doc(k) + (d.empty() ? "" : " (default " + d + ")") + "\n";
   }
   return out;
 }

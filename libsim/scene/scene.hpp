@@ -2,6 +2,7 @@
 // A scene is data: plain, validated values with the paper's defaults. One
 // keyword table (keywords()) gives parsing, defaults, `--help` and the error
 // messages; compose() in run/compose.cpp is the one place that turns its choices into types.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -11,11 +12,27 @@
 
 #include "libsim/base/rough_base.hpp"
 #include "libsim/contact/coefficients.hpp"
+#include "libsim/contact/normal.hpp"
+#include "libsim/contact/tangential.hpp"
 
 namespace granflow::sim {
 
-enum class NormalModel { paper, repulsive };
-enum class TangentialModel { paper, capped };
+// A scene's pick of one law of a contact::LawList, by its place in the list:
+// a plain value here, a type only in compose() (List::visit).
+template <class List>
+struct LawChoice {
+  std::size_t index;
+  template <class L>
+  static constexpr LawChoice of() {
+    static_assert(List::template index_of<L>() < List::size, "not a law of this list");
+    return {List::template index_of<L>()};
+  }
+  std::string_view name() const { return List::names[index]; }
+  bool operator==(const LawChoice&) const = default;
+};
+using NormalModel = LawChoice<contact::NormalLaws>;
+using TangentialModel = LawChoice<contact::TangentialLaws>;
+
 enum class Layout { paper, list };
 enum class FreeFlightMode { step, jump };
 
@@ -34,6 +51,7 @@ struct Scene {
   int n_s = 20;
   std::optional<std::int64_t> n_given;  // n or rho: one of them (or both, agreeing)
   std::optional<double> rho_given;
+  static constexpr double kDefaultRho = 1.0;  // when neither n nor rho is given
   double sin_theta = 0.45;
   double alpha = 3.0;
   std::uint64_t seed = 1;
@@ -42,8 +60,8 @@ struct Scene {
   // [model]
   contact::Coefficients coefficients;
   double epsilon = 0.001;
-  NormalModel normal = NormalModel::paper;
-  TangentialModel tangential = TangentialModel::paper;
+  NormalModel normal = NormalModel::of<contact::NormalPaper>();
+  TangentialModel tangential = TangentialModel::of<contact::TangentialPaper>();
   std::string integrator = "gear3";
   // [effects]
   Effects effects;
@@ -78,17 +96,29 @@ struct Scene {
   std::int64_t every_steps(double interval) const;  // an interval in time as a whole number of steps, >= 1
 };
 
+// One value of a choice key (model.normal, numerics.free_flight, ...) with its
+// line of help.
+struct ChoiceText {
+  std::string_view name;
+  std::string_view help;
+};
+
+// A key's default is the default Scene's value, read back by get: it is
+// written once, in Scene (and contact::Coefficients) above.
 struct Keyword {
   std::string_view section;
   std::string_view key;
-  std::string_view default_value;
-  std::string_view doc;
+  std::string_view doc;  // for a choice key, what comes before its values' list (often nothing)
   void (*set)(Scene&, std::string_view value, const std::string& where);
   std::string (*get)(const Scene&);
+  std::vector<ChoiceText> (*choices)() = nullptr;  // a choice key's values, in the order help lists them
+  std::string (*shown_default)() = nullptr;        // a default that is a rule, not the default scene's value
 };
 
 std::span<const Keyword> keywords();
 const Keyword* find_keyword(std::string_view full_key);  // "section.key"
+std::string keyword_default(const Keyword& k);  // as `granflow keys` shows it; "" for none
+std::string keyword_doc(const Keyword& k);      // with a choice key's values, "a (help) | b (help)"
 
 // Reads an INI file (empty path: the built-in default scene, fig2 at rho 1),
 // then applies "section.key=value" overrides, then validates. Throws InputError
@@ -102,8 +132,10 @@ void validate(Scene& s);
 std::string scene_text(const Scene& s);
 std::string keywords_help();
 
+// The value's name in a scene file (what scene_text() writes).
 std::string_view to_string(NormalModel m);
-std::string_view to_string(FreeFlightMode m);
 std::string_view to_string(TangentialModel m);
+std::string_view to_string(FreeFlightMode m);
+std::string_view to_string(Layout m);
 
 }  // namespace granflow::sim

@@ -539,10 +539,10 @@ TEST(HardCases, VerletBeyondItsCollisionBoundGainsEnergy) {
   const sim::contact::Coefficients c;
   const double w0 = pair.omega0(c);
   double worst = 0.0;
-  for (int k = 0; k < 32; ++k) worst = std::max(worst, sim::collision_e_n(*verlet, pair, c, false, 1.6 / w0, (k + 0.5) / 32));
+  for (int k = 0; k < 32; ++k) worst = std::max(worst, sim::collision_e_n(*verlet, pair, c, 1.6 / w0, (k + 0.5) / 32));
   EXPECT_GT(worst, 1.0);
   worst = 0.0;
-  for (int k = 0; k < 32; ++k) worst = std::max(worst, sim::collision_e_n(*verlet, pair, c, false, 1.2 / w0, (k + 0.5) / 32));
+  for (int k = 0; k < 32; ++k) worst = std::max(worst, sim::collision_e_n(*verlet, pair, c, 1.2 / w0, (k + 0.5) / 32));
   EXPECT_LT(worst, 1.0);
 }
 

@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <ostream>
 
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
+#include "libsim/integrate/integrator.hpp"
 #include "libsim/scene/scene.hpp"
 
 #include <unistd.h>
@@ -62,13 +64,98 @@ TEST(Scene, CoefficientDefaultsComeFromTheOneStruct) {
     EXPECT_EQ(std::bit_cast<std::uint64_t>(r.scene), std::bit_cast<std::uint64_t>(r.one));
     const sim::Keyword* k = sim::find_keyword(r.key);
     ASSERT_NE(k, nullptr);
-    EXPECT_EQ(k->default_value, sim::format_number(r.one));
-    EXPECT_EQ(k->default_value, r.shown);
-    EXPECT_EQ(k->get(s), k->default_value);
+    EXPECT_EQ(sim::keyword_default(*k), sim::format_number(r.one));
+    EXPECT_EQ(sim::keyword_default(*k), r.shown);
+    EXPECT_EQ(k->get(s), sim::keyword_default(*k));
     const std::string key = std::string(r.key).substr(6);  // after "model."
     EXPECT_NE(sim::scene_text(s).find("\n" + key + " = " + r.shown + "\n"), std::string::npos);
     EXPECT_NE(sim::keywords_help().find("(default " + std::string(r.shown) + ")"), std::string::npos);
   }
+}
+
+// Every default is written once, in Scene: what `granflow keys` shows is the
+// default scene's own value read back by the key's get, but for the three
+// keys whose default is a rule (n and flux_x follow other keys; rho is what
+// validate() falls back on, not the n / L the disks then have).
+TEST(Scene, EveryShownDefaultIsTheDefaultScenesValue) {
+  const sim::Scene s = sim::parse_scene_text("", "default");
+  for (const sim::Keyword& k : sim::keywords()) {
+    const std::string key = std::string(k.section) + "." + std::string(k.key);
+    SCOPED_TRACE(key);
+    if (key == "scene.n" || key == "output.flux_x") EXPECT_EQ(sim::keyword_default(k), "");
+    else if (key == "scene.rho") EXPECT_EQ(sim::keyword_default(k), sim::format_number(sim::Scene::kDefaultRho));
+    else EXPECT_EQ(sim::keyword_default(k), k.get(s));
+  }
+  EXPECT_EQ(s.n, std::llround(sim::Scene::kDefaultRho * s.L()));  // the rule rho's default stands for
+}
+
+// The registry's description names the default integrator; it must be the
+// default scene's (Scene::integrator is the one default).
+TEST(Scene, TheIntegratorCalledDefaultIsTheScenes) {
+  int called_default = 0;
+  for (const auto& e : sim::integrators())
+    if (std::string(e.description).find("(default)") != std::string::npos) {
+      ++called_default;
+      EXPECT_EQ(e.name, sim::Scene{}.integrator);
+    }
+  EXPECT_EQ(called_default, 1);
+}
+
+// A choice key's help, its stored text and its error all come from its one
+// table: each value reads in, is written back as itself, is listed in the
+// help with its line, and the error for an unknown value lists every value.
+TEST(Scene, EveryChoiceValueReadsInAndBack) {
+  int axes = 0;
+  for (const sim::Keyword& k : sim::keywords()) {
+    if (!k.choices) continue;
+    ++axes;
+    const std::string key = std::string(k.section) + "." + std::string(k.key);
+    std::string all;
+    const auto values = k.choices();
+    ASSERT_GE(values.size(), 2u) << key;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const std::string name(values[i].name);
+      SCOPED_TRACE(key + " = " + name);
+      all += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + name;
+      std::vector<std::string> sets{key + "=" + name};
+      if (key == "initial.layout" && name == "list") sets.insert(sets.end(), {"scene.n=1", "initial.x=1", "initial.y=2"});
+      const sim::Scene s = sim::parse_scene_text("", "t", sets);
+      EXPECT_EQ(k.get(s), name);
+      EXPECT_NE(sim::scene_text(s).find("\n" + std::string(k.key) + " = " + name + "\n"), std::string::npos);
+      EXPECT_NE(sim::keyword_doc(k).find(name + " (" + std::string(values[i].help) + ")"), std::string::npos);
+    }
+    EXPECT_EQ(error_of("", {key + "=sticky"}), key + " = 'sticky': must be " + all);
+  }
+  EXPECT_EQ(axes, 4);  // model.normal, model.tangential, initial.layout, numerics.free_flight
+}
+
+// The law lists are the choice tables: their names in their order, and the
+// names the laws give the composed law (law_name in the run file).
+TEST(Scene, LawChoicesAreTheLawLists) {
+  const auto normals = sim::find_keyword("model.normal")->choices();
+  ASSERT_EQ(normals.size(), sim::contact::NormalLaws::size);
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    EXPECT_EQ(normals[i].name, sim::contact::NormalLaws::names[i]);
+    EXPECT_EQ(sim::to_string(sim::NormalModel{i}), sim::contact::NormalLaws::names[i]);
+  }
+  const auto tangentials = sim::find_keyword("model.tangential")->choices();
+  ASSERT_EQ(tangentials.size(), sim::contact::TangentialLaws::size);
+  for (std::size_t i = 0; i < tangentials.size(); ++i) EXPECT_EQ(tangentials[i].name, sim::contact::TangentialLaws::names[i]);
+  EXPECT_EQ(sim::NormalModel::of<sim::contact::NormalRepulsive>().name(), "repulsive");
+  EXPECT_EQ(sim::TangentialModel::of<sim::contact::TangentialCapped>().name(), "capped");
+}
+
+// granflow has always shown these lines; the tables must keep them.
+TEST(Scene, ChoiceHelpLinesAreUnchanged) {
+  EXPECT_EQ(sim::keyword_doc(*sim::find_keyword("model.normal")),
+            "paper (F_n as written, may pull) | repulsive (F_n clamped to push only)");
+  EXPECT_EQ(sim::keyword_doc(*sim::find_keyword("model.tangential")),
+            "paper (u_t as written) | capped (u_t reset to the Coulomb cap, as LAMMPS)");
+  EXPECT_EQ(sim::keyword_doc(*sim::find_keyword("initial.layout")),
+            "paper (the paper's eqs. for x_i(0), y_i(0)) | list (x, y, u, v, omega below)");
+  EXPECT_EQ(sim::keyword_doc(*sim::find_keyword("numerics.free_flight")),
+            "jump (a disk that touches nothing is carried along its parabola in one jump, docs/performance.md) | step "
+            "(every disk stepped every step)");
 }
 
 TEST(Scene, RhoGivesNAsInThePaper) {
@@ -80,7 +167,7 @@ TEST(Scene, RhoGivesNAsInThePaper) {
 TEST(Scene, OverridesWinAndTheTextReadsBack) {
   const sim::Scene s = sim::parse_scene_text("[scene]\nsin_theta = 0.3\n", "t", std::vector<std::string>{"scene.sin_theta=0.2", "model.normal=repulsive"});
   EXPECT_EQ(s.sin_theta, 0.2);
-  EXPECT_EQ(s.normal, sim::NormalModel::repulsive);
+  EXPECT_EQ(s.normal, sim::NormalModel::of<sim::contact::NormalRepulsive>());
   const sim::Scene back = sim::parse_scene_text(sim::scene_text(s), "back");
   EXPECT_EQ(sim::scene_text(back), sim::scene_text(s));
   EXPECT_EQ(back.sin_theta, 0.2);
