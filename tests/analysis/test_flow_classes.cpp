@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <ostream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -180,35 +182,45 @@ DiskRun cluster_run(Rng& rng, double L, std::size_t n, std::size_t clusters, std
 
 }  // namespace
 
-TEST(FlowClasses, OneClusterIsAClusterWithItsSpeedAndPeriod) {
-  Rng rng(31);
+// k clusters riding at one speed vc: a cluster verdict with k clusters, each
+// at vc (two clusters neither double the speed nor flip its sign), and k
+// passages per lap, so the flux line at k vc / L and the cross-check says so.
+struct RidingClusters {
+  const char* name;
+  std::uint64_t seed;
+  std::size_t clusters;
+  std::size_t disks_each;
+  double start;  // x of the first cluster at t = 0
+};
+void PrintTo(const RidingClusters& c, std::ostream* os) {
+  *os << c.name << " (" << c.clusters << " of " << c.disks_each << " disks from x = " << c.start << ", seed " << c.seed
+      << ")";
+}
+class FlowClassesRiding : public ::testing::TestWithParam<RidingClusters> {};
+
+TEST_P(FlowClassesRiding, AreClustersWithTheirSpeedAndPeriod) {
+  const RidingClusters& p = GetParam();
+  Rng rng(p.seed);
   for (int rep = 0; rep < 5; ++rep) {
-    const double L = 300.0, vc = 3.0;
-    const DiskRun r = cluster_run(rng, L, 300, 1, 100, 3000.0, [=](double t) { return 50.0 + vc * t; }, 5.0, 5.0);
+    const double L = 300.0, vc = 3.0, x0 = p.start;
+    const DiskRun r =
+        cluster_run(rng, L, 300, p.clusters, p.disks_each, 3000.0, [=](double t) { return x0 + vc * t; }, 5.0, 5.0);
     const FlowAnalysis a = analyse(r, 0.0);
     EXPECT_EQ(a.classification.verdict, FlowClass::cluster) << rep;
-    EXPECT_EQ(a.typical_clusters, 1u);
+    EXPECT_EQ(a.typical_clusters, p.clusters);
     EXPECT_NEAR(a.cluster_speed, vc, 0.02 * vc);
-    EXPECT_NEAR(a.crossing.period, L / vc, 0.02 * L / vc);
+    ASSERT_GE(a.tracks.clusters.size(), p.clusters);
+    for (const TrackedCluster& c : a.tracks.clusters) EXPECT_NEAR(c.speed, vc, 0.02 * vc);
+    const double k = static_cast<double>(p.clusters);
+    EXPECT_NEAR(a.crossing.period, L / (k * vc), 0.02 * L / (k * vc));
     EXPECT_TRUE(a.classification.flux_matches_clusters);
   }
 }
 
-TEST(FlowClasses, TwoClustersNeitherDoubleTheSpeedNorFlipItsSign) {
-  Rng rng(32);
-  for (int rep = 0; rep < 5; ++rep) {
-    const double L = 300.0, vc = 3.0;
-    const DiskRun r = cluster_run(rng, L, 300, 2, 60, 3000.0, [=](double t) { return 20.0 + vc * t; }, 5.0, 5.0);
-    const FlowAnalysis a = analyse(r, 0.0);
-    EXPECT_EQ(a.classification.verdict, FlowClass::cluster) << rep;
-    EXPECT_EQ(a.typical_clusters, 2u);
-    ASSERT_GE(a.tracks.clusters.size(), 2u);
-    for (const TrackedCluster& c : a.tracks.clusters) EXPECT_NEAR(c.speed, vc, 0.02 * vc);
-    // Two passages per lap: the flux line at 2 vc / L, and the cross-check says so.
-    EXPECT_NEAR(a.crossing.period, L / (2 * vc), 0.02 * L / (2 * vc));
-    EXPECT_TRUE(a.classification.flux_matches_clusters);
-  }
-}
+INSTANTIATE_TEST_SUITE_P(FlowClasses, FlowClassesRiding,
+                         ::testing::Values(RidingClusters{"OneCluster", 31, 1, 100, 50.0},
+                                           RidingClusters{"TwoClusters", 32, 2, 60, 20.0}),
+                         [](const ::testing::TestParamInfo<RidingClusters>& row) { return std::string(row.param.name); });
 
 TEST(FlowClasses, AWanderingSpeedIsReportedAsItsMeanWithAnInterval) {
   // v(t) = 3 (1 + 0.1 sin(2 pi t / 1000)) over three of its periods: mean 3.

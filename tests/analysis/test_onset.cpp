@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
+#include <string>
 #include <vector>
 
 #include "libanalysis/onset/onset.hpp"
@@ -48,35 +50,41 @@ unsigned false_alarms(double phi, double alpha, std::size_t surrogates, unsigned
 }
 }  // namespace
 
-// The case: red noise of correlation time 40 bins. With the F test on
-// raw bins 7 of 20 such series fired; here the count must sit in the
-// binomial band of the nominal alpha (99.9%).
-TEST(Onset, FalseAlarmRateOnRedNoiseIsNominal) {
-  const unsigned n = 600;
-  const unsigned fired = false_alarms(red_phi, 0.05, 99, n, 11);
-  const auto band = ga::test::binomial_band(0.05, n);
+// False alarms on uniform flow: the count of series that fire must sit in the
+// binomial band of the nominal alpha (99.9%). The case is the red
+// noise of correlation time 40 bins: with the F test on raw bins 7 of 20 such
+// series fired.
+struct FalseAlarmCase {
+  const char* name;
+  double phi;  // AR(1) coefficient of the flux: 0 white
+  double alpha;
+  std::size_t surrogates;
+  unsigned series;
+  std::uint64_t seed;
+};
+void PrintTo(const FalseAlarmCase& c, std::ostream* os) {
+  *os << c.name << " (phi " << c.phi << ", alpha " << c.alpha << ", " << c.surrogates << " surrogates, " << c.series
+      << " series, seed " << c.seed << ")";
+}
+class OnsetFalseAlarms : public ::testing::TestWithParam<FalseAlarmCase> {};
+
+TEST_P(OnsetFalseAlarms, RateIsNominal) {
+  const FalseAlarmCase& c = GetParam();
+  const unsigned fired = false_alarms(c.phi, c.alpha, c.surrogates, c.series, c.seed);
+  const auto band = ga::test::binomial_band(c.alpha, c.series);
   EXPECT_GE(fired, band.lo);
   EXPECT_LE(fired, band.hi);
-  std::printf("[measured] red noise, alpha 0.05: %u of %u fired (band [%u, %u])\n", fired, n, band.lo, band.hi);
+  std::printf("[measured] %s, alpha %g: %u of %u fired (band [%u, %u])\n", c.name, c.alpha, fired, c.series, band.lo,
+              band.hi);
 }
 
-TEST(Onset, FalseAlarmRateOnWhiteNoiseIsNominal) {
-  const unsigned n = 600;
-  const unsigned fired = false_alarms(0.0, 0.05, 99, n, 12);
-  const auto band = ga::test::binomial_band(0.05, n);
-  EXPECT_GE(fired, band.lo);
-  EXPECT_LE(fired, band.hi);
-  std::printf("[measured] white noise, alpha 0.05: %u of %u fired (band [%u, %u])\n", fired, n, band.lo, band.hi);
-}
-
-TEST(Onset, FalseAlarmRateAtDefaultAlpha) {
-  const unsigned n = 400;
-  const unsigned fired = false_alarms(red_phi, ga::OnsetOptions{}.alpha, ga::OnsetOptions{}.surrogates, n, 13);
-  const auto band = ga::test::binomial_band(ga::OnsetOptions{}.alpha, n);
-  EXPECT_GE(fired, band.lo);
-  EXPECT_LE(fired, band.hi);
-  std::printf("[measured] red noise, default alpha: %u of %u fired (band [%u, %u])\n", fired, n, band.lo, band.hi);
-}
+INSTANTIATE_TEST_SUITE_P(
+    Onset, OnsetFalseAlarms,
+    ::testing::Values(FalseAlarmCase{"RedNoise", red_phi, 0.05, 99, 600, 11},
+                      FalseAlarmCase{"WhiteNoise", 0.0, 0.05, 99, 600, 12},
+                      FalseAlarmCase{"RedNoiseAtDefaultAlpha", red_phi, ga::OnsetOptions{}.alpha,
+                                     ga::OnsetOptions{}.surrogates, 400, 13}),
+    [](const ::testing::TestParamInfo<FalseAlarmCase>& row) { return std::string(row.param.name); });
 
 TEST(Onset, VarianceJumpOnWhiteNoiseLocated) {
   // sd 5 -> sqrt(5^2 + 14^2) ~ 15 at t = 2000. Every series detected; located

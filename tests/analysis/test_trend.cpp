@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ostream>
+#include <string>
 #include <vector>
 
 #include "libanalysis/energy/trend.hpp"
@@ -45,38 +47,45 @@ void expect_in_band(unsigned count, double p, unsigned n) {
 }
 }  // namespace
 
-// Red noise (phi = 0.975: correlation time 40 samples, tau_int ~ 80) over
-// 4000 samples: a slope test on raw samples would call most such series
-// trending. Rising + falling must sit in the band of alpha.
-TEST(Trend, FalseTrendRateOnRedNoiseIsNominal) {
+// False trends on stationary AR(1) noise, 1000 series each: rising + falling
+// must sit in the band of alpha. Red noise (phi = 0.975: correlation time 40
+// samples, tau_int ~ 80) over 4000 samples is the hard case: a slope test on
+// raw samples would call most such series trending. On white noise nothing
+// hides behind the tolerance: every non-trend is a plateau (none undecided).
+struct FalseTrendCase {
+  const char* name;
+  double phi;
+  std::size_t samples;
+  double alpha;
+  std::uint64_t seed;
+  unsigned max_undecided;   // of the 1000
+  unsigned min_stationary;  // of the 1000
+};
+void PrintTo(const FalseTrendCase& c, std::ostream* os) {
+  *os << c.name << " (phi " << c.phi << ", " << c.samples << " samples, alpha " << c.alpha << ", seed " << c.seed
+      << ")";
+}
+class TrendFalseTrends : public ::testing::TestWithParam<FalseTrendCase> {};
+
+TEST_P(TrendFalseTrends, RateIsNominal) {
+  const FalseTrendCase& p = GetParam();
   ga::TrendOptions o;
-  o.alpha = 0.05;
+  o.alpha = p.alpha;
   const unsigned n = 1000;
-  const Counts c = classify(0.975, 4000, 0.0, n, 21, o);
-  expect_in_band(c.rising + c.falling, 0.05, n);
-  std::printf("[measured] red noise, alpha 0.05: %u of %u trending, %u stationary, %u undecided\n",
+  const Counts c = classify(p.phi, p.samples, 0.0, n, p.seed, o);
+  expect_in_band(c.rising + c.falling, p.alpha, n);
+  EXPECT_LE(c.undecided, p.max_undecided);
+  EXPECT_GE(c.stationary, p.min_stationary);
+  std::printf("[measured] %s, alpha %g: %u of %u trending, %u stationary, %u undecided\n", p.name, p.alpha,
               c.rising + c.falling, n, c.stationary, c.undecided);
 }
 
-TEST(Trend, FalseTrendRateOnWhiteNoiseIsNominal) {
-  ga::TrendOptions o;
-  o.alpha = 0.05;
-  const unsigned n = 1000;
-  const Counts c = classify(0.0, 1000, 0.0, n, 22, o);
-  expect_in_band(c.rising + c.falling, 0.05, n);
-  // Nothing hides behind the tolerance here: every non-trend is a plateau.
-  EXPECT_EQ(c.undecided, 0u);
-  std::printf("[measured] white noise, alpha 0.05: %u of %u trending\n", c.rising + c.falling, n);
-}
-
-TEST(Trend, FalseTrendRateAtDefaultAlpha) {
-  const unsigned n = 1000;
-  const Counts c = classify(0.9, 2000, 0.0, n, 23, {});
-  expect_in_band(c.rising + c.falling, ga::TrendOptions{}.alpha, n);
-  EXPECT_GE(c.stationary, 950u);
-  std::printf("[measured] AR(1) phi 0.9, alpha 0.01: %u of %u trending, %u stationary\n", c.rising + c.falling, n,
-              c.stationary);
-}
+INSTANTIATE_TEST_SUITE_P(
+    Trend, TrendFalseTrends,
+    ::testing::Values(FalseTrendCase{"RedNoise", 0.975, 4000, 0.05, 21, 1000, 0},
+                      FalseTrendCase{"WhiteNoise", 0.0, 1000, 0.05, 22, 0, 0},
+                      FalseTrendCase{"AR1AtDefaultAlpha", 0.9, 2000, ga::TrendOptions{}.alpha, 23, 1000, 950}),
+    [](const ::testing::TestParamInfo<FalseTrendCase>& row) { return std::string(row.param.name); });
 
 // Power: a rise of 1 sd of the noise (10% of the mean) over 4000 samples of
 // red noise (about 50 independent samples: measured 41 of 200 rising); of
