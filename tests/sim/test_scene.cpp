@@ -4,6 +4,9 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
 #include <ostream>
 
 #include "libsim/core/errors.hpp"
@@ -174,53 +177,52 @@ TEST(Scene, OverridesWinAndTheTextReadsBack) {
 }
 
 struct BadInput {
-  const char* ini;
-  const char* set;
-  const char* message;
+  std::string ini;
+  std::string set;
+  std::string message;
 };
 // ctest and gtest print a case by its values, not its bytes.
-inline void PrintTo(const BadInput& c, std::ostream* os) { *os << "ini \"" << (c.ini ? c.ini : "") << "\", --set \"" << (c.set ? c.set : "") << "\""; }
+inline void PrintTo(const BadInput& c, std::ostream* os) { *os << "ini \"" << c.ini << "\", --set \"" << c.set << "\""; }
 
 class SceneErrors : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(SceneErrors, NameTheKeyAndTheValue) {
   const BadInput& b = GetParam();
   std::vector<std::string> sets;
-  if (b.set[0]) sets.push_back(b.set);
+  if (!b.set.empty()) sets.push_back(b.set);
   EXPECT_EQ(error_of(b.ini, sets), b.message);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Table, SceneErrors,
-    ::testing::Values(
-        BadInput{"[scene]\nfoo = 1\n", "", "unknown key 'scene.foo' in 't.ini' (see `granflow keys`)"},
-        BadInput{"", "scene.bar=2", "unknown key 'scene.bar' in --set (see `granflow keys`)"},
-        BadInput{"[scene]\nn = 0\n", "", "scene.n = 0: must be at least 1"},
-        BadInput{"[scene]\nn = -5\n", "", "scene.n = -5: must be at least 1"},
-        BadInput{"[scene]\ndt = 0\n", "", "scene.dt = 0: must be positive"},
-        BadInput{"[scene]\ndt = -1e-4\n", "", "scene.dt = -1e-04: must be positive"},
-        BadInput{"[scene]\nn_s = 0\n", "", "scene.n_s = '0': must be between 1 and 1e8"},
-        BadInput{"[scene]\nn_s = 2\n", "",
-                 "scene.n_s = 2: the periodic length L = 2.004 must be at least 2 (d + skin) = 2.6"},
-        BadInput{"[scene]\ndt = abc\n", "", "scene.dt = 'abc': not a number"},
-        BadInput{"[scene]\ndt = nan\n", "", "scene.dt = 'nan': must be finite"},
-        BadInput{"[scene]\nt_end = inf\n", "", "scene.t_end = 'inf': must be finite"},
-        BadInput{"[scene]\nt_end = 1e999\n", "", "scene.t_end = '1e999': out of the range of a double"},
-        BadInput{"[scene]\nn = 2.5\n", "", "scene.n = '2.5': not a whole number"},
-        BadInput{"[scene]\nn = 12\nrho = 0.5\n", "",
-                 "scene.n = 12: contradicts scene.rho = 0.5 (which gives n = round(rho L) = 10 at L = 20.04); give "
-                 "one of them"},
-        BadInput{"[model]\nnormal = sticky\n", "", "model.normal = 'sticky': must be paper or repulsive"},
-        BadInput{"[model]\nintegrator = rk4\n", "", "model.integrator = 'rk4': unknown integrator; known: gear3 | gear6 | verlet"},
-        BadInput{"[effects]\nspin = maybe\n", "", "effects.spin = 'maybe': must be on or off"},
-        BadInput{"[output]\ntrack = 21\n", "", "output.track = 21: no such particle (1 to n = 20)"},
-        BadInput{"", "scene.sin_theta", "--set 'scene.sin_theta': expected section.key=value"},
-        BadInput{"[scene]\nn = 99999999999999999999\n", "", "scene.n = '99999999999999999999': too large"},
-        BadInput{"[scene]\nn = 1e9\n", "", "scene.n = '1e9': not a whole number"},
-        BadInput{"[scene]\nt_end = 1e300\n", "", "scene.t_end = 1e+300: needs more steps than a counter holds at dt = 1e-04"},
-        BadInput{"[scene]\ndt =\n", "", "scene.dt = '': not a number"},
-        BadInput{"[scene]\nn = 5\n[initial]\nlayout = list\nx = 1,2\ny = 1,1\n", "",
-                 "initial.x = 2 values: expected one per disk (n = 5)"}));
+// The cases, one block each, in tests/sim/scene_errors.txt: a table of
+// messages is read more easily as text than as rows of literals.
+std::vector<BadInput> scene_error_cases() {
+  std::ifstream in(std::string(GRANFLOW_SOURCE_DIR) + "/tests/sim/scene_errors.txt");
+  std::vector<BadInput> out;
+  BadInput c;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("ini: ", 0) == 0 || line == "ini:") {
+      c = BadInput{};
+      for (std::size_t k = 5; k < line.size(); ++k) {
+        if (line.compare(k, 2, "\\n") == 0) {
+          c.ini += '\n';
+          ++k;
+        } else {
+          c.ini += line[k];
+        }
+      }
+    } else if (line.rfind("set:", 0) == 0) {
+      c.set = line.size() > 5 ? line.substr(5) : "";
+    } else if (line.rfind("error: ", 0) == 0) {
+      c.message = line.substr(7);
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+TEST(SceneErrors, TheCaseFileIsRead) { EXPECT_GE(scene_error_cases().size(), 24u); }
+
+INSTANTIATE_TEST_SUITE_P(Table, SceneErrors, ::testing::ValuesIn(scene_error_cases()));
 
 TEST(SceneErrors, SyntaxErrorsAndRepeatedKeysAreRefused) {
   EXPECT_NE(error_of("[scene\nn = 3\n").find("syntax error in 't.ini'"), std::string::npos) << error_of("[scene\nn = 3\n");
