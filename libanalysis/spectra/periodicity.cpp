@@ -1,6 +1,5 @@
 #include "libanalysis/spectra/periodicity.hpp"
 
-#include <bit>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -44,20 +43,6 @@ RedStatistic red_statistic(std::span<const double> power, const Band& band, doub
     }
   }
   return r;
-}
-
-// A seed fixed by the series itself: the same data always meet the same
-// surrogates (reproducible), while different series meet independent ones,
-// as a Monte Carlo test needs when many series are judged (with one fixed
-// surrogate set the false-alarm rate over many series would be that of one
-// random draw of the set, not alpha).
-std::uint64_t series_seed(std::uint64_t seed, std::span<const double> x) {
-  std::uint64_t h = seed;
-  for (double v : x) {
-    std::uint64_t z = h ^ std::bit_cast<std::uint64_t>(v);
-    h = splitmix64(z);
-  }
-  return h;
 }
 
 Peak peak_at(const Spectrum& s, std::size_t k) {
@@ -119,7 +104,10 @@ PeriodicityReport analyse_periodicity(std::span<const double> x, double dt, cons
     // Parametric bootstrap: AR(1) series with the fitted phi and variance,
     // each put through the same pipeline (detrend, AR(1) refit, Welch,
     // scaling, max ratio), so the estimation of phi is part of the null.
-    Rng rng(series_seed(o.seed, x));
+    // data_seed: the same data always meet the same surrogates (reproducible),
+    // while different series meet independent ones, as a false-alarm rate over
+    // many series needs (one fixed surrogate set would give that of one draw).
+    Rng rng(data_seed(o.seed, x));
     const double sd0 = std::sqrt(r.ar1.variance);
     const double sde = std::sqrt(r.ar1.innovation_variance);
     std::vector<double> s(y.size());
