@@ -10,9 +10,10 @@
 
 namespace granflow::sim {
 
+// Made from a scene (Scene::base()), whose n_s and epsilon hold the defaults.
 struct RoughBase {
-  int n_s = 20;
-  double epsilon = 0.001;
+  int n_s;
+  double epsilon;
 
   double spacing() const { return (1.0 + 2.0 * epsilon) * kDiameter; }
   double length() const { return spacing() * n_s; }

@@ -20,7 +20,7 @@ struct Law {
   static constexpr bool kSpin = Spin && Tangential::kFriction;
 
   Coefficients c;
-  double dt = 1e-4;
+  double dt;  // the scene's step, for u_t += v_t dt: compose() passes it (the one default is Scene::dt)
 
   static std::string name() {
     std::string s = "normal=" + std::string(Normal::name) + ",tangential=" + std::string(Tangential::name);
