@@ -61,9 +61,10 @@ void FreeFlight::set_frame(double ux, double uy, std::int64_t s) {
   frame_step_.assign({s});
 }
 
-void FreeFlight::displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const {
+[[gnu::always_inline]] inline void FreeFlight::displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const {
+  // x - x_ref lies in (-L, L) and the folded drift in [-L/2, L/2]: one wrap each way.
   const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
-  ex = fold_dx(x - list_->x_ref()[i] - frame_u_[0] * tau, setup_.L);
+  ex = wrap_dx(x - list_->x_ref()[i] - fold_dx(frame_u_[0] * tau, setup_.L), setup_.L);
   ey = y - list_->y_ref()[i] - frame_u_[1] * tau;
 }
 
@@ -158,7 +159,7 @@ void FreeFlight::rebuild_adjacency() {
   list_builds_seen_ = list_->builds();
 }
 
-void FreeFlight::kinematics(std::size_t i, std::int64_t s, double& x, double& y, double& vx, double& vy) const {
+[[gnu::always_inline]] inline void FreeFlight::kinematics(std::size_t i, std::int64_t s, double& x, double& y, double& vx, double& vy) const {
   x = state_->x[i];
   y = state_->y[i];
   vx = state_->vx[i];
@@ -185,7 +186,7 @@ void FreeFlight::fill_view(State& view, std::int64_t s) const {
   }
 }
 
-double FreeFlight::list_reach(double speed) const {
+[[gnu::always_inline]] inline double FreeFlight::list_reach(double speed) const {
   // Displacement from the build positions up to which the list stays valid for
   // the step after this one: skin/2 less a few steps' motion.
   return 0.5 * setup_.skin - 4.0 * speed * setup_.dt - 1e-3 * kDiameter;
@@ -194,12 +195,15 @@ double FreeFlight::list_reach(double speed) const {
 bool FreeFlight::list_due() const {
   if (!list_) return false;
   if (list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return true;
-  const double ux = frame_u_[0], uy = frame_u_[1];
+  const double ux = frame_u_[0], uy = frame_u_[1], L = setup_.L;
+  const double tau = static_cast<double>(state_->step - frame_step_[0]) * setup_.dt;
+  const double shift_x = fold_dx(ux * tau, L), shift_y = uy * tau;  // displacement() hoisted
+  const double *x = state_->x.data(), *y = state_->y.data(), *vx = state_->vx.data(), *vy = state_->vy.data();
+  const double *xr = list_->x_ref().data(), *yr = list_->y_ref().data();
   for (std::uint32_t i : active_) {
-    double dx, dy;
-    displacement(i, state_->x[i], state_->y[i], state_->step, dx, dy);
+    const double dx = wrap_dx(x[i] - xr[i] - shift_x, L), dy = y[i] - yr[i] - shift_y;
     // >= |v - u|: no square root per disk
-    const double speed = std::abs(state_->vx[i] - ux) + std::abs(state_->vy[i] - uy);
+    const double speed = std::abs(vx[i] - ux) + std::abs(vy[i] - uy);
     const double reach = list_reach(speed);
     if (!(dx * dx + dy * dy < reach * reach) || reach <= 0.0) return true;  // NaN too
   }
@@ -247,7 +251,7 @@ void FreeFlight::rebuild_list(std::int64_t s) {
     if (free_[i] && wake_[i] <= s) wake(i, s, cause_of(i));
 }
 
-double FreeFlight::margin(std::size_t a, double speed_free) const {
+[[gnu::always_inline]] inline double FreeFlight::margin(std::size_t a, double speed_free) const {
   // How near an active disk may come to a free one before the free one is
   // stepped: four steps of their closing speed and of the active disk's
   // acceleration, and at least 1e-4 d.
