@@ -314,16 +314,20 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
       const double rx = wrap_dx(xj - x, L), ry = yj - y;
       if (!free_[j]) {
         const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
-        if (gap < 2.0 * margin(j, speed)) {  // twice the waking margin: no flapping
+        if (gap >= 2.0 * margin(j, speed)) continue;  // twice the waking margin: no flapping
+        // Close to an active disk. If that one can fly now too (two disks
+        // just parted), the pair's relative motion is a straight line as for
+        // two free disks; should it stay active, the per-step check guards.
+        if (!can_try(j, s)) {
           blocked = true;
           return s;
         }
-        continue;
       }
       const double wx = vxj - vx, wy = vyj - vy;  // straight lines relative to each other
       const double tij = first_root(wx * wx + wy * wy, 2.0 * (rx * wx + ry * wy), rx * rx + ry * ry - reach2);
       const std::int64_t kij = to_steps(tij, dt);
       k_pairs = std::min(k_pairs, kij);
+      if (!free_[j]) continue;  // its own try takes this pair's limit from i
       scratch_.push_back(j);
       scratch_.push_back(static_cast<std::uint32_t>(std::min<std::int64_t>(kij, 0xffffffffLL)));
     }
@@ -362,6 +366,11 @@ void FreeFlight::set_wake(std::size_t i, std::int64_t w, WakeCause why) {
   wake_[i] = w;
   cause_of_[i] = static_cast<std::int8_t>(why);
   if (!defer_queue_) queue_.push({w, static_cast<std::uint32_t>(i)});
+}
+
+bool FreeFlight::can_try(std::size_t i, std::int64_t s) const {
+  if (touched_[i] || free_[i] || !is_active_[i] || s < retry_[i]) return false;  // the cheap tests first
+  return integrator_->in_free_flight(i, setup_.g, setup_.dt);
 }
 
 void FreeFlight::try_free(std::size_t i, std::int64_t s) {
@@ -460,11 +469,8 @@ void FreeFlight::after_step(std::int64_t s) {
   // 3. Wakes that are due.
   wake_due(s);
   // 4. Active disks that can fly.
-  for (std::uint32_t i : active_) {
-    if (touched_[i] || free_[i] || !is_active_[i] || s < retry_[i]) continue;  // the cheap tests first
-    if (!integrator_->in_free_flight(i, setup_.g, setup_.dt)) continue;
-    try_free(i, s);
-  }
+  for (std::uint32_t i : active_)
+    if (can_try(i, s)) try_free(i, s);
   if (active_dirty_) rebuild_active();
 }
 

@@ -121,6 +121,8 @@ class FreeFlight {
   std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked);
   // Disk i's own limit (own_wake_, own_cause_) flying from its state at step s.
   void own_limit(std::size_t i, std::int64_t s);
+  // Disk i is active, touched nothing this step, is due a try and flies freely.
+  bool can_try(std::size_t i, std::int64_t s) const;
   void try_free(std::size_t i, std::int64_t s);
   void set_wake(std::size_t i, std::int64_t w, WakeCause why);
   bool list_due() const;
