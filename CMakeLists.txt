@@ -49,6 +49,10 @@ option(GRANFLOW_ANALYSIS "Build libanalysis" ON)
 if(GRANFLOW_ANALYSIS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/libanalysis/CMakeLists.txt)
   add_subdirectory(libanalysis)
 endif()
+# The studies need libanalysis (and its presentation module, libanalysis/present).
+if(TARGET granflow_analysis AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/studies/CMakeLists.txt)
+  add_subdirectory(studies)
+endif()
 add_subdirectory(cli)
 
 if(GRANFLOW_TESTS)
@@ -59,11 +63,11 @@ if(GRANFLOW_FUZZ AND NOT GRANFLOW_TESTS)
   add_subdirectory(tests/fuzz)
 endif()
 
-# ---- install: program, both libraries, headers, CMake package ----
+# ---- install: program, the engine, libanalysis and its presentation module, headers, CMake package ----
 include(CMakePackageConfigHelpers)
 set(GRANFLOW_LIBS granflow_sim)
 if(TARGET granflow_analysis)
-  list(APPEND GRANFLOW_LIBS granflow_analysis)
+  list(APPEND GRANFLOW_LIBS granflow_analysis granflow_present)
 endif()
 install(TARGETS ${GRANFLOW_LIBS} EXPORT granflowTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,18 +1,16 @@
 add_executable(granflow main.cpp cmd_run.cpp stop_signal.cpp cmd_bench.cpp cmd_info.cpp cmd_energy.cpp cmd_export.cpp cmd_picture.cpp picture.cpp mp4.cpp safe_read.cpp)
+# cmd_run.cpp shows its progress with studies/progress.hpp (header only: no link to granflow_studies).
 target_link_libraries(granflow PRIVATE granflow::sim Boost::program_options)
-target_sources(granflow PRIVATE cmd_accuracy.cpp)
-# granflow analyze: needs libanalysis; its report library lives in libanalysis/report.
-if(TARGET granflow_analysis)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/libanalysis/report ${PROJECT_BINARY_DIR}/libanalysis/report)
+# granflow analyze: the report library of libanalysis/report.
+if(TARGET granflow_report)
   target_sources(granflow PRIVATE cmd_analyze.cpp)
   target_link_libraries(granflow PRIVATE granflow::report)
   target_compile_definitions(granflow PRIVATE GRANFLOW_WITH_ANALYZE=1)
 endif()
-# The paper's studies (restitution, regimes, phase-diagram, scaling-study): their logic is the
-# granflow_studies library in studies/ (tests/studies links it too); it needs libanalysis.
-if(TARGET granflow_analysis AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/studies/CMakeLists.txt)
-  add_subdirectory(studies)
-  target_sources(granflow PRIVATE cmd_studies.cpp)
+# The studies (restitution, regimes, phase-diagram, scaling-study, accuracy): their logic is the
+# granflow_studies library in studies/ (tests/studies links it too).
+if(TARGET granflow_studies)
+  target_sources(granflow PRIVATE cmd_studies.cpp cmd_accuracy.cpp)
   target_link_libraries(granflow PRIVATE granflow::studies)
   target_compile_definitions(granflow PRIVATE GRANFLOW_WITH_STUDIES=1)
 endif()

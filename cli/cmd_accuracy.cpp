@@ -1,5 +1,5 @@
 // granflow accuracy: what accuracy costs in time, per integrator and dt.
-// The study itself is libsim/study/accuracy.cpp; this only parses and prints.
+// The study itself is studies/accuracy.cpp; this only parses and prints.
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
@@ -10,7 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
 #include "libsim/core/errors.hpp"
-#include "libsim/study/accuracy.hpp"
+#include "studies/accuracy.hpp"
 
 namespace po = boost::program_options;
 
@@ -75,7 +75,7 @@ int cmd_accuracy(const std::vector<std::string>& args) {
     std::cout << opts;
     return 0;
   }
-  sim::study::AccuracyConfig config = vm.count("full") ? sim::study::full_config() : sim::study::default_config();
+  studies::accuracy::AccuracyConfig config = vm.count("full") ? studies::accuracy::full_config() : studies::accuracy::default_config();
   if (!integrators.empty()) config.integrators = split(integrators);
   if (!dts.empty()) config.dts = reals(dts, "--dt");
   if (!free_flights.empty()) config.free_flights = split(free_flights);
@@ -93,13 +93,13 @@ int cmd_accuracy(const std::vector<std::string>& args) {
     config.tolerance = tolerance;
   }
   const bool quiet = vm.count("quiet") > 0;
-  const sim::study::AccuracyReport report = sim::study::run_accuracy(config, [&](const std::string& s) {
+  const studies::accuracy::AccuracyReport report = studies::accuracy::run_accuracy(config, [&](const std::string& s) {
     if (!quiet) std::fprintf(stderr, "granflow accuracy: %s\n", s.c_str());
   });
-  if (vm.count("json")) std::cout << sim::study::to_json(report);
-  else std::cout << sim::study::format_table(report);
+  if (vm.count("json")) std::cout << studies::accuracy::to_json(report).dump();
+  else std::cout << studies::accuracy::format_table(report);
   if (!plots.empty()) {
-    const std::string what = sim::study::write_plots(report, plots);
+    const std::string what = studies::accuracy::write_plots(report, plots);
     std::fprintf(stderr, "granflow accuracy: %s\n", what.c_str());
   }
   return 0;

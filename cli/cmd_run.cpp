@@ -11,7 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
-#include "cli/progress.hpp"
+#include "studies/progress.hpp"
 #include "cli/safe_read.hpp"
 #include "cli/stop_signal.hpp"
 #include "cli/thermo_printer.hpp"
@@ -155,7 +155,7 @@ int cmd_run(const std::vector<std::string>& args) {
   // Thermo lines on stdout (the progress is on stderr): -q keeps them, --silent not.
   ThermoPrinter thermo_printer(!quiet && isatty(2) != 0);
   if (scene.thermo_every > 0 && !silent) writer.on_thermo = [&](const sim::ThermoRow& r) { thermo_printer(r); };
-  Progress progress("run", quiet);
+  studies::Progress progress("run", quiet);
   const auto t0 = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   catch_stop_signals();

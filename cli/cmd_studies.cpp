@@ -1,5 +1,5 @@
 // The paper's studies as commands: restitution, regimes, phase-diagram,
-// scaling-study. Thin: parse, call cli/studies (granflow_studies), print.
+// scaling-study. Thin: parse, call studies/ (granflow_studies), print.
 // Each runs its ensemble on every core (--jobs) or on MPI ranks (mpirun),
 // stores a file per finished task in -o DIR (a rerun resumes), prints a
 // table and its comparison with the paper (datasets/reference), and writes
@@ -11,12 +11,12 @@
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
-#include "cli/studies/grid.hpp"
-#include "cli/studies/mpi.hpp"
-#include "cli/studies/phase_diagram.hpp"
-#include "cli/studies/regimes.hpp"
-#include "cli/studies/restitution.hpp"
-#include "cli/studies/scaling.hpp"
+#include "studies/grid.hpp"
+#include "studies/mpi.hpp"
+#include "studies/phase_diagram.hpp"
+#include "studies/regimes.hpp"
+#include "studies/restitution.hpp"
+#include "studies/scaling.hpp"
 #include "libsim/core/errors.hpp"
 
 namespace po = boost::program_options;

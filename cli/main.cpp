@@ -25,11 +25,11 @@ const Command kCommands[] = {
     {"export", "frames for ParaView, OVITO, VMD, ASE: granflow export RUN.h5 --format xdmf|lammps-dump|extxyz -o PATH", granflow::cli::cmd_export},
     {"snapshot", "the disks at one time, to scale: granflow snapshot RUN.h5 --t T -o FILE.png|svg", granflow::cli::cmd_snapshot},
     {"movie", "the disks over time: granflow movie RUN.h5 -o FILE.gif|mp4 [--from T --to T --fps N]", granflow::cli::cmd_movie},
-    {"accuracy", "error against cost per integrator and dt: granflow accuracy [--full] [--json] [--plots DIR] [--tolerance X]", granflow::cli::cmd_accuracy},
 #ifdef GRANFLOW_WITH_ANALYZE
     {"analyze", "summarise runs: granflow analyze RUN.h5 ... [--json] [--plots DIR] [--transient T]", granflow::cli::cmd_analyze},
 #endif
 #ifdef GRANFLOW_WITH_STUDIES
+    {"accuracy", "error against cost per integrator and dt: granflow accuracy [--full] [--json] [--plots DIR] [--tolerance X]", granflow::cli::cmd_accuracy},
     {"restitution", "study: e_n and contact time vs analytic and the paper: granflow restitution [--json] [--plots DIR]", granflow::cli::cmd_restitution},
     {"regimes", "study: single-particle regimes A/B/C over sin theta: granflow regimes [--sin-theta LIST] [-o DIR]", granflow::cli::cmd_regimes},
     {"phase-diagram", "study: the (sin theta, rho) diagram at L = 20.04: granflow phase-diagram [--quick] [-o DIR]", granflow::cli::cmd_phase_diagram},

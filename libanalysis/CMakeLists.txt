@@ -34,3 +34,8 @@ target_include_directories(granflow_analysis PUBLIC
   $<INSTALL_INTERFACE:include/granflow>)
 target_compile_features(granflow_analysis PUBLIC cxx_std_20)
 target_link_libraries(granflow_analysis PUBLIC GSL::gsl PkgConfig::FFTW3 Eigen3::Eigen)
+
+# The presentation module (JSON, tables, gnuplot) and the report of `granflow
+# analyze` built on it; the report also links the engine for its readers.
+add_subdirectory(present)
+add_subdirectory(report)

@@ -13,7 +13,6 @@ add_library(granflow_sim
   run/free_flight.cpp
   run/run.cpp
   run/throughput.cpp
-  study/accuracy.cpp
   observe/thermo.cpp
   io/h5.cpp
   io/h5_rows.cpp

@@ -12,4 +12,4 @@ add_library(granflow_report STATIC
   plots.cpp
 )
 add_library(granflow::report ALIAS granflow_report)
-target_link_libraries(granflow_report PUBLIC granflow::analysis PRIVATE granflow::sim)
+target_link_libraries(granflow_report PUBLIC granflow::analysis PRIVATE granflow::sim granflow::present)

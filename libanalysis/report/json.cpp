@@ -1,116 +1,12 @@
 #include "libanalysis/report/json.hpp"
 
-#include <charconv>
 #include <cmath>
-#include <cstdio>
+
+#include "libanalysis/present/json.hpp"
 
 namespace granflow::analysis::report {
 
-void JsonWriter::newline() {
-  if (indent_ <= 0) return;
-  out_ += '\n';
-  out_.append(first_.size() * static_cast<std::size_t>(indent_), ' ');
-}
-
-void JsonWriter::before_value() {
-  if (after_key_) {
-    after_key_ = false;
-    return;
-  }
-  if (!first_.empty()) {
-    if (!first_.back()) out_ += ',';
-    first_.back() = false;
-    newline();
-  }
-}
-
-JsonWriter& JsonWriter::begin_object() {
-  before_value();
-  out_ += '{';
-  first_.push_back(true);
-  return *this;
-}
-
-JsonWriter& JsonWriter::close(char bracket) {
-  const bool empty = first_.back();
-  first_.pop_back();
-  if (!empty) newline();
-  out_ += bracket;
-  return *this;
-}
-
-JsonWriter& JsonWriter::end_object() { return close('}'); }
-
-JsonWriter& JsonWriter::begin_array() {
-  before_value();
-  out_ += '[';
-  first_.push_back(true);
-  return *this;
-}
-
-JsonWriter& JsonWriter::end_array() { return close(']'); }
-
-JsonWriter& JsonWriter::key(std::string_view k) {
-  value(k);
-  out_ += indent_ > 0 ? ": " : ":";
-  after_key_ = true;
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(double v) {
-  before_value();
-  if (!std::isfinite(v)) {
-    out_ += "null";
-    return *this;
-  }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
-  out_.append(buf, r.ptr);
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(std::int64_t v) {
-  before_value();
-  out_ += std::to_string(v);
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(bool v) {
-  before_value();
-  out_ += v ? "true" : "false";
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(std::string_view v) {
-  before_value();
-  out_ += '"';
-  for (const char ch : v) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"': out_ += "\\\""; break;
-      case '\\': out_ += "\\\\"; break;
-      case '\n': out_ += "\\n"; break;
-      case '\t': out_ += "\\t"; break;
-      case '\r': out_ += "\\r"; break;
-      default:
-        if (c < 0x20) {
-          char esc[8];
-          std::snprintf(esc, sizeof esc, "\\u%04x", c);
-          out_ += esc;
-        } else {
-          out_ += ch;  // UTF-8 passes through
-        }
-    }
-  }
-  out_ += '"';
-  return *this;
-}
-
-JsonWriter& JsonWriter::null() {
-  before_value();
-  out_ += "null";
-  return *this;
-}
+using present::JsonWriter;
 
 namespace {
 

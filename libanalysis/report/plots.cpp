@@ -13,6 +13,8 @@
 #include <fstream>
 #include <set>
 
+#include "libanalysis/present/figure.hpp"
+
 namespace granflow::analysis::report {
 
 namespace fs = std::filesystem;
@@ -22,19 +24,7 @@ namespace {
 const std::array<const char*, 8> kRunFigures = {"mean_E", "flux", "E1", "spectrum", "spacetime", "crossings", "kw", "sigma"};
 const std::array<const char*, 2> kFormats = {"png", "svg"};
 
-// A gnuplot single-quoted string: no escapes inside but '' for '.
-std::string gq(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-// A POSIX shell single-quoted word.
-std::string shq(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+std::string gq(const std::string& s) { return present::gnuplot_quote(s); }
 
 std::string num(double v, int digits = 10) {
   if (!std::isfinite(v)) return "?";  // gnuplot: missing value (set datafile missing '?')
@@ -45,24 +35,8 @@ std::string num(double v, int digits = 10) {
 
 std::string short_num(double v) { return num(v, 4); }
 
-std::string find_program(const std::string& name) {
-  if (name.find('/') != std::string::npos) return ::access(name.c_str(), X_OK) == 0 ? name : std::string();
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
-  for (std::size_t a = 0; a <= dirs.size();) {
-    const std::size_t b = std::min(dirs.find(':', a), dirs.size());
-    const std::string d = dirs.substr(a, b - a);
-    const std::string p = (d.empty() ? std::string(".") : d) + "/" + name;
-    if (::access(p.c_str(), X_OK) == 0 && !fs::is_directory(p)) return p;
-    a = b + 1;
-  }
-  return {};
-}
-
 std::string missing_gnuplot(const std::string& name) {
-  return "cannot make plots: gnuplot not found (looked for '" + name +
-         "'" + (name.find('/') == std::string::npos ? " on PATH" : "") +
-         "); install it (Debian: apt-get install gnuplot-nox), set GRANFLOW_GNUPLOT, or leave out --plots";
+  return "cannot make plots: " + present::missing_gnuplot(name) + ", set GRANFLOW_GNUPLOT, or leave out --plots";
 }
 
 void write_file(const fs::path& p, const std::string& text) {
@@ -72,56 +46,37 @@ void write_file(const fs::path& p, const std::string& text) {
   if (!f) throw PlotToolError("cannot write '" + p.string() + "'");
 }
 
-struct Figure {
-  std::string name;  // file stem inside the directory, e.g. P_mean_E
-  std::string body;  // gnuplot commands after terminal and output
-  bool wide = false;
-};
+// The report's look: DejaVu Sans 11, no enhanced text (names hold underscores).
+std::string terminal(const std::string& format, int width, int height) {
+  const std::string size = std::to_string(width) + "," + std::to_string(height);
+  return format == "png" ? "set terminal pngcairo size " + size + " noenhanced font 'DejaVu Sans,11'\n"
+                         : "set terminal svg size " + size + " dynamic noenhanced font 'DejaVu Sans,11'\n";
+}
+
+const present::FigureLook kLook{{kFormats.begin(), kFormats.end()}, &terminal, "unset output\n"};
+
+using present::Figure;
+
+// A figure of the report: 960 x 640, or 1400 x 640 when wide.
+Figure figure(std::string name, std::string body, bool wide = false) {
+  return Figure{std::move(name), std::move(body), wide ? 1400 : 960, 640};
+}
 
 std::string script_for(const std::vector<Figure>& figures) {
-  std::string s = "# Written by granflow analyze; run with: gnuplot <this file> (in this directory)\n"
-                  "set datafile missing '?'\n";
-  for (const Figure& f : figures) {
-    for (const char* fmt : kFormats) {
-      const std::string size = f.wide ? "1400,640" : "960,640";
-      s += std::string(fmt) == "png" ? "set terminal pngcairo size " + size + " noenhanced font 'DejaVu Sans,11'\n"
-                                     : "set terminal svg size " + size + " dynamic noenhanced font 'DejaVu Sans,11'\n";
-      s += "set output " + gq(f.name + "." + fmt) + "\n";
-      s += f.body;
-      s += "unset output\n";
-    }
-  }
-  return s;
+  return present::gnuplot_script("# Written by granflow analyze; run with: gnuplot <this file> (in this directory)\n"
+                                 "set datafile missing '?'\n",
+                                 figures, kLook);
 }
 
 // Runs gnuplot on `script` inside dir and checks every figure appeared.
 void run_gnuplot(const PlotOptions& o, const fs::path& dir, const std::string& script,
                  const std::vector<Figure>& figures, PlotResult& result) {
-  const std::string program = find_program(o.gnuplot);
-  if (program.empty()) throw PlotToolError(missing_gnuplot(o.gnuplot));
-  const std::string cmd = "cd " + shq(dir.string()) + " && " + shq(program) + " " + shq(script) + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) throw PlotToolError("cannot start gnuplot ('" + program + "')");
-  std::string said;
-  std::array<char, 4096> buf;
-  std::size_t got;
-  while ((got = std::fread(buf.data(), 1, buf.size(), p)) > 0) said.append(buf.data(), got);
-  const int status = ::pclose(p);
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (said.size() > 2000) said = said.substr(0, 2000) + "...";
-  if (code != 0)
-    throw PlotToolError("gnuplot failed on '" + (dir / script).string() + "' (exit " + std::to_string(code) +
-                        ")" + (said.empty() ? std::string() : ":\n" + said));
-  for (const Figure& f : figures)
-    for (const char* fmt : kFormats) {
-      const fs::path out = dir / (f.name + "." + fmt);
-      std::error_code ec;
-      const auto size = fs::file_size(out, ec);
-      if (ec || size == 0)
-        throw PlotToolError("gnuplot did not write '" + out.string() + "'" +
-                            (said.empty() ? std::string() : ":\n" + said));
-      result.written.push_back(out.string());
-    }
+  try {
+    for (std::string& w : present::run_gnuplot(o.gnuplot, dir.string(), script, present::figure_files(figures, kLook)))
+      result.written.push_back(std::move(w));
+  } catch (const present::FigureError& e) {
+    throw PlotToolError(e.what());
+  }
   for (const Figure& f : figures) result.figures.push_back(f.name);
 }
 
@@ -325,7 +280,7 @@ std::vector<Figure> run_figures(const RunInput& in, const RunReport& rep, const 
                     "last " + std::to_string(zoom_rows) + " snapshots");
     }
     body += "unset multiplot\n";
-    figs.push_back({P + "_spacetime", body, zoom});
+    figs.push_back(figure(P + "_spacetime", body, zoom));
   }
 
   // The class figures: the crossing spectrum (no bins), the space-time
@@ -477,7 +432,7 @@ std::vector<std::string> plot_files(std::span<const std::string> prefixes, bool 
 }
 
 void prepare_plots(const PlotOptions& o, std::span<const std::string> files) {
-  if (find_program(o.gnuplot).empty()) throw PlotToolError(missing_gnuplot(o.gnuplot));
+  if (present::find_program(o.gnuplot).empty()) throw PlotToolError(missing_gnuplot(o.gnuplot));
   const fs::path dir(o.dir);
   std::error_code ec;
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))

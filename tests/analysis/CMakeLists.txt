@@ -28,7 +28,7 @@ gtest_discover_tests(test_analysis PROPERTIES TIMEOUT 300)
 # its two run files once (about 3 s), then every test reads them.
 if(TARGET granflow_report)
   add_executable(test_analyze_run test_analyze_run.cpp)
-  target_link_libraries(test_analyze_run PRIVATE granflow::report granflow::sim GTest::gtest_main)
+  target_link_libraries(test_analyze_run PRIVATE granflow::report granflow::present granflow::sim GTest::gtest_main)
   target_compile_definitions(test_analyze_run PRIVATE GRANFLOW_BIN="$<TARGET_FILE:granflow>")
   add_dependencies(test_analyze_run granflow)
   add_test(NAME analysis.analyze_run COMMAND test_analyze_run)

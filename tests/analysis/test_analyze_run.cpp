@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "libanalysis/report/analyze.hpp"
+#include "libanalysis/present/json.hpp"
 #include "libanalysis/report/json.hpp"
 #include "libanalysis/report/read_run.hpp"
 #include "libanalysis/report/text.hpp"
@@ -543,8 +544,9 @@ TEST_F(AnalyzeRun, BadAndTruncatedFilesExit2WithTheReadersMessage) {
   EXPECT_EQ(r.output, "granflow analyze: error: --dt-flux must be a positive number\n");
 }
 
+// The one JSON writer (libanalysis/present), as the report uses it.
 TEST(JsonWriter, NumbersRoundTripAndNonFiniteIsNull) {
-  rep::JsonWriter w(0);
+  granflow::present::JsonWriter w(0);
   const double third = 1.0 / 3.0;
   w.begin_object().field("a", third).field("b", std::nan("")).field("c", INFINITY).field("s", "q\"\\\n");
   w.key("v").begin_array().value(std::int64_t{-3}).value(true).null().end_array().end_object();

@@ -1,8 +1,8 @@
-# The studies (cli/studies, granflow_studies): physics on short decisive runs,
+# The studies (studies/, granflow_studies): physics on short decisive runs,
 # the runner (threads, resume after SIGKILL, MPI), the comparison with
 # datasets/reference. About a minute on two cores.
 add_executable(test_studies test_restitution.cpp test_regimes.cpp test_phase_diagram.cpp test_scaling.cpp
-  test_runner.cpp test_reference.cpp)
+  test_runner.cpp test_reference.cpp test_accuracy.cpp)
 target_link_libraries(test_studies PRIVATE granflow::studies GTest::gtest_main)
 if(GRANFLOW_MPI AND MPIEXEC_EXECUTABLE)
   set(STUDIES_MPIEXEC "${MPIEXEC_EXECUTABLE}")

@@ -1,7 +1,7 @@
 // Study 3: the phase diagram's protocol on a tiny grid with short decisive runs.
 #include <gtest/gtest.h>
 
-#include "cli/studies/phase_diagram.hpp"
+#include "studies/phase_diagram.hpp"
 
 using namespace granflow::studies;
 

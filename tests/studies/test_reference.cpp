@@ -4,10 +4,11 @@
 
 #include <cmath>
 
-#include "cli/studies/grid.hpp"
-#include "cli/studies/json.hpp"
-#include "cli/studies/record.hpp"
-#include "cli/studies/reference.hpp"
+#include "studies/grid.hpp"
+#include "libanalysis/present/json.hpp"
+#include "libanalysis/present/table.hpp"
+#include "studies/record.hpp"
+#include "studies/reference.hpp"
 #include "libsim/core/errors.hpp"
 
 using namespace granflow::studies;
@@ -88,4 +89,31 @@ TEST(Json, NullForNonFiniteAndStableText) {
   j["c"] = Json(std::vector<double>{1.0, 2.5});
   j["d"] = "q\"uote";
   EXPECT_EQ(j.dump(), "{\n  \"a\": 0.1,\n  \"b\": null,\n  \"c\": [1, 2.5],\n  \"d\": \"q\\\"uote\"\n}\n");
+}
+
+// A value and the streaming writer give one text: studies and the analyze
+// report share the writer, arrays of objects one element a line, plain ones flat.
+TEST(Json, ValueAndStreamWriteTheSameText) {
+  Json j = Json::object({{"rows", Json::array()}, {"xs", Json(std::vector<double>{1.0, 0.5})}, {"none", nullptr}});
+  j["rows"].push(Json::object({{"k", 1}, {"ok", true}}));
+  j["rows"].push(Json::array());
+  granflow::present::JsonWriter w;
+  w.begin_object().key("rows").begin_array();
+  w.begin_object().field("k", 1).field("ok", true).end_object();
+  w.begin_array(true).end_array();
+  w.end_array().list("xs", std::vector<double>{1.0, 0.5}).key("none").null().end_object();
+  EXPECT_EQ(j.dump(), w.str() + "\n");
+  EXPECT_EQ(w.str(), "{\n  \"rows\": [\n    {\n      \"k\": 1,\n      \"ok\": true\n    },\n    []\n  ],\n"
+                     "  \"xs\": [1, 0.5],\n  \"none\": null\n}");
+}
+
+// The fixed layout is printf's %-Ns: padded, overflowing, a short row a note.
+TEST(Table, FixedColumnsAsPrintf) {
+  granflow::present::Table t = granflow::present::Table::fixed({"a", "bb", "c"}, {3, 2, 4});
+  t.row({"x", "long", "y"});
+  t.row({"z", "beyond the columns"});
+  EXPECT_EQ(t.text(), "a   bb c   \nx   long y   \nz   beyond the columns\n");
+  granflow::present::Table fitted({"n", "value"});
+  fitted.row({"10", "x"});
+  EXPECT_EQ(fitted.text(), " n  value\n---------\n10      x\n");
 }

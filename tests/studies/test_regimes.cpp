@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "cli/studies/regimes.hpp"
+#include "studies/regimes.hpp"
 
 using namespace granflow::studies;
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "cli/studies/restitution.hpp"
+#include "studies/restitution.hpp"
 #include "libsim/contact/analytic.hpp"
 
 using namespace granflow::studies;

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <thread>
 
-#include "cli/studies/regimes.hpp"
-#include "cli/studies/runner.hpp"
+#include "studies/regimes.hpp"
+#include "studies/runner.hpp"
 #include "libsim/core/errors.hpp"
 #include "shell.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "cli/studies/scaling.hpp"
+#include "studies/scaling.hpp"
 #include "libanalysis/report/read_run.hpp"
 #include "libsim/scene/scene.hpp"
 #include "shell.hpp"

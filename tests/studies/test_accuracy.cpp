@@ -6,12 +6,12 @@
 #include <fstream>
 #include <limits>
 
-#include "cli.hpp"
-#include "libsim/study/accuracy.hpp"
+#include "shell.hpp"
+#include "studies/accuracy.hpp"
 
 using namespace granflow;
-using sim::study::AccuracyConfig;
-using sim::study::Point;
+using studies::accuracy::AccuracyConfig;
+using studies::accuracy::Point;
 
 namespace {
 
@@ -20,7 +20,7 @@ enum { kEnPair, kEnBase, kPosition, kVelocity, kEnergy, kMeanE };
 
 AccuracyConfig tiny() {
   AccuracyConfig c;
-  c.integrators = {"gear3", "gear6", "verlet"};
+  c.integrators = studies::accuracy::every_integrator();
   c.dts = {1e-4, 2e-4, 4e-4, 8e-4, 2e-3};
   c.t_single = 2.0;
   c.dt_ref_single = 1e-5;
@@ -35,8 +35,8 @@ AccuracyConfig tiny() {
   return c;
 }
 
-const sim::study::AccuracyReport& tiny_report() {
-  static const sim::study::AccuracyReport r = sim::study::run_accuracy(tiny());
+const studies::accuracy::AccuracyReport& tiny_report() {
+  static const studies::accuracy::AccuracyReport r = studies::accuracy::run_accuracy(tiny());
   return r;
 }
 
@@ -59,7 +59,7 @@ TEST(Accuracy, TinyStudyRunsEveryPointAndSkipsTheUnstableOne) {
     const bool gear6_beyond = p.integrator == "gear6" && p.dt == 2e-3;  // gear6's bound is 1.23e-3
     EXPECT_EQ(p.stable, !gear6_beyond) << p.integrator << " " << p.dt;
     if (!p.stable) continue;
-    for (int m = 0; m < sim::study::kMeasureCount; ++m) EXPECT_TRUE(std::isfinite(p.error[m])) << m;
+    for (int m = 0; m < studies::accuracy::kMeasureCount; ++m) EXPECT_TRUE(std::isfinite(p.error[m])) << m;
     EXPECT_GT(p.wall_per_time, 0.0);
     EXPECT_GT(p.cpu_per_time, 0.0);
     EXPECT_GT(p.particle_steps_per_s, 1e5);
@@ -72,11 +72,11 @@ TEST(Accuracy, TinyStudyRunsEveryPointAndSkipsTheUnstableOne) {
 // disk-steps, and its deterministic measures (contacts integrated the same
 // way) are the stepped ones to round-off.
 TEST(Accuracy, JumpPointsEvaluateFewerForcesWithTheSameContacts) {
-  sim::study::AccuracyConfig c = tiny();
+  studies::accuracy::AccuracyConfig c = tiny();
   c.integrators = {"gear3"};
   c.dts = {1e-4};
   c.free_flights = {"step", "jump"};
-  const auto r = sim::study::run_accuracy(c);
+  const auto r = studies::accuracy::run_accuracy(c);
   ASSERT_EQ(r.points.size(), 2u);
   const Point &step = r.points[0], &jump = r.points[1];
   EXPECT_EQ(step.free_flight, "step");
@@ -102,7 +102,7 @@ TEST(Accuracy, RecommendationMeetsTheToleranceAndIsTheCheapestThatDoes) {
   const auto& r = tiny_report();
   ASSERT_TRUE(r.recommended.has_value());
   const Point& best = *r.recommended;
-  for (int m = 0; m < kMeanE; ++m) EXPECT_LE(best.error[m], r.config.tolerance) << sim::study::kMeasures[m];
+  for (int m = 0; m < kMeanE; ++m) EXPECT_LE(best.error[m], r.config.tolerance) << studies::accuracy::kMeasures[m];
   EXPECT_LE(best.error[kMeanE], r.config.tolerance + best.noise_mean_E);
   EXPECT_FALSE(best.class_changed);
   for (const Point& p : r.points)
@@ -115,35 +115,35 @@ TEST(Accuracy, RecommendationMeetsTheToleranceAndIsTheCheapestThatDoes) {
 TEST(Accuracy, CheapestMeetingDecidesByEveryMeasureNoiseAndClass) {
   std::vector<Point> pts{synthetic("gear3", 1e-4, 1e-3, 1.0), synthetic("verlet", 4e-4, 5e-3, 0.2),
                          synthetic("gear3", 1e-3, 3e-2, 0.05)};
-  EXPECT_EQ(sim::study::cheapest_meeting(pts, 1e-2)->dt, 4e-4);
+  EXPECT_EQ(studies::accuracy::cheapest_meeting(pts, 1e-2)->dt, 4e-4);
   pts[1].error[kEnergy] = 2e-2;  // one measure over: out
-  EXPECT_EQ(sim::study::cheapest_meeting(pts, 1e-2)->dt, 1e-4);
+  EXPECT_EQ(studies::accuracy::cheapest_meeting(pts, 1e-2)->dt, 1e-4);
   pts[0].error[kMeanE] = 0.05;  // the statistical measure: within tolerance + noise passes
   pts[0].noise_mean_E = 0.05;
-  EXPECT_EQ(sim::study::cheapest_meeting(pts, 1e-2)->dt, 1e-4);
+  EXPECT_EQ(studies::accuracy::cheapest_meeting(pts, 1e-2)->dt, 1e-4);
   pts[0].class_changed = true;  // but not if the run class changed
-  EXPECT_FALSE(sim::study::cheapest_meeting(pts, 1e-2).has_value());
+  EXPECT_FALSE(studies::accuracy::cheapest_meeting(pts, 1e-2).has_value());
   pts[2].stable = false;  // the cheapest at a loose tolerance, but beyond the stability bound
-  EXPECT_EQ(sim::study::cheapest_meeting(pts, 1.0)->dt, 4e-4);
-  EXPECT_FALSE(sim::study::cheapest_meeting(pts, 1e-9).has_value());
+  EXPECT_EQ(studies::accuracy::cheapest_meeting(pts, 1.0)->dt, 4e-4);
+  EXPECT_FALSE(studies::accuracy::cheapest_meeting(pts, 1e-9).has_value());
 }
 
 TEST(Accuracy, ALuckyDtBetweenFailingOnesIsNotRecommended) {
   // verlet passes at 2e-3 but fails at 5e-4 (as the single disk does in --full): 2e-3 is not trusted.
   std::vector<Point> pts{synthetic("verlet", 1e-4, 1e-3, 1.0), synthetic("verlet", 5e-4, 0.3, 0.2),
                          synthetic("verlet", 2e-3, 5e-3, 0.05), synthetic("gear3", 1e-4, 5e-3, 2.0)};
-  EXPECT_EQ(sim::study::cheapest_meeting(pts, 1e-2)->dt, 1e-4);
-  EXPECT_EQ(sim::study::cheapest_meeting(pts, 1e-2)->integrator, "verlet");
+  EXPECT_EQ(studies::accuracy::cheapest_meeting(pts, 1e-2)->dt, 1e-4);
+  EXPECT_EQ(studies::accuracy::cheapest_meeting(pts, 1e-2)->integrator, "verlet");
   pts[1].error[kVelocity] = 1e-3;
   pts[1].error[kEnergy] = pts[1].error[kPosition] = pts[1].error[kEnPair] = pts[1].error[kEnBase] = 1e-3;
-  EXPECT_EQ(sim::study::cheapest_meeting(pts, 1e-2)->dt, 2e-3);
+  EXPECT_EQ(studies::accuracy::cheapest_meeting(pts, 1e-2)->dt, 2e-3);
 }
 
 TEST(Accuracy, ObservedOrderFitsTheSlopeInsideItsWindow) {
   std::vector<Point> pts;
   for (double dt : {1e-5, 2e-5, 4e-5, 8e-5, 1.6e-4}) pts.push_back(synthetic("gear3", dt, 3e4 * dt * dt, 1.0));
   pts.push_back(synthetic("gear3", 1e-2, 0.9, 1.0));  // saturated: outside the window
-  const auto orders = sim::study::observed_orders(pts, 1e-13);
+  const auto orders = studies::accuracy::observed_orders(pts, 1e-13);
   ASSERT_FALSE(orders.empty());
   EXPECT_EQ(orders[0].points, 5);
   EXPECT_NEAR(orders[0].observed, 2.0, 1e-9);
@@ -152,15 +152,15 @@ TEST(Accuracy, ObservedOrderFitsTheSlopeInsideItsWindow) {
 
 TEST(Accuracy, TableJsonAndPlots) {
   const auto& r = tiny_report();
-  const std::string table = sim::study::format_table(r);
+  const std::string table = studies::accuracy::format_table(r);
   EXPECT_NE(table.find("observed order (nominal):"), std::string::npos);
   EXPECT_NE(table.find("gear6   0.002    beyond the stability bound"), std::string::npos) << table;
   EXPECT_NE(table.find("tolerance 0.02 on every measure: "), std::string::npos);
-  const std::string json = sim::study::to_json(r);
+  const std::string json = studies::accuracy::to_json(r).dump();
   EXPECT_NE(json.find("\"points\": ["), std::string::npos);
   EXPECT_NE(json.find("\"recommended\": {"), std::string::npos);
   const std::string dir = test::temp_dir("accuracy");
-  const std::string what = sim::study::write_plots(r, dir + "/plots");
+  const std::string what = studies::accuracy::write_plots(r, dir + "/plots");
   EXPECT_TRUE(std::filesystem::exists(dir + "/plots/accuracy.dat"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/plots/work_precision.gp"));
   if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
@@ -170,13 +170,13 @@ TEST(Accuracy, TableJsonAndPlots) {
 }
 
 TEST(Accuracy, CommandLine) {
-  const auto ok = test::granflow("accuracy --integrators verlet --dt 2e-4,4e-4 --seeds 2 --t-flow 1 -q --json");
-  EXPECT_EQ(ok.code, 0) << ok.output;
-  EXPECT_NE(ok.output.find("\"integrator\": \"verlet\", \"dt\": 4e-04"), std::string::npos) << ok.output;
-  const auto bad = test::granflow("accuracy --dt 3e-4 -q");
+  const auto ok = test::shell(test::kGranflow + " accuracy --integrators verlet --dt 2e-4,4e-4 --seeds 2 --t-flow 1 -q --json 2>&1");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("\"integrator\": \"verlet\",\n      \"dt\": 4e-04"), std::string::npos) << ok.out;
+  const auto bad = test::shell(test::kGranflow + " accuracy --dt 3e-4 -q 2>&1");
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.output.find("granflow accuracy: error: accuracy: dt = 3e-04 does not divide t_single = 10 into whole "
+  EXPECT_NE(bad.out.find("granflow accuracy: error: accuracy: dt = 3e-04 does not divide t_single = 10 into whole "
                             "steps; the errors compare states at the same time"),
             std::string::npos)
-      << bad.output;
+      << bad.out;
 }

@@ -5,11 +5,19 @@
 #include <string>
 #include <vector>
 
-#include "cli/studies/json.hpp"
-#include "cli/studies/reference.hpp"
-#include "cli/studies/runner.hpp"
+#include "libanalysis/present/json.hpp"
+#include "libanalysis/present/table.hpp"
+#include "studies/reference.hpp"
+#include "studies/runner.hpp"
 
 namespace granflow::studies {
+
+// The studies write their tables and JSON with libanalysis/present, as the
+// analyze report does.
+using present::fmt;
+using present::Json;
+using present::num;
+using present::Table;
 
 struct StudyOptions {
   std::uint64_t seed = 1;        // the study's seed; every task's seed derives from it and the task id
@@ -23,27 +31,11 @@ Json run_info_json(const EnsembleOutcome& e);
 // "ran 12 tasks (30 reused from DIR) in 1m20s on 2 threads x 1 rank"
 std::string cost_line(const std::string& label, const EnsembleOutcome& e);
 
-// A plain text table with right-aligned columns.
-class Table {
- public:
-  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
-  void row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
-  std::string text() const;
-
- private:
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
-};
-
-// printf-style formatting into a std::string.
-std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
-// "0.1234" for finite numbers, "-" otherwise, with %.<digits>g.
-std::string num(double x, int digits = 4);
-
 // Figures: writes DIR/<name>.gp (gnuplot script drawing `body` to
-// DIR/<name>.png and DIR/<name>.svg) and runs gnuplot in DIR. Data files the
-// body reads must already be in DIR. Returns false (and says why on stderr)
-// when gnuplot is missing or fails; the script stays for a later run.
+// DIR/<name>.png and DIR/<name>.svg, present::gnuplot_script) and runs gnuplot
+// in DIR (present::run_gnuplot). Data files the body reads must already be in
+// DIR. Returns false (and says why on stderr) when gnuplot is missing or
+// fails; the script stays for a later run.
 bool gnuplot_figure(const std::string& dir, const std::string& name, const std::string& body, int width = 900,
                     int height = 600);
 void write_text_file(const std::string& path, const std::string& text);  // atomically; creates folders

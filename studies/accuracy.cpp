@@ -1,4 +1,4 @@
-#include "libsim/study/accuracy.hpp"
+#include "studies/accuracy.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -14,6 +14,8 @@
 #include <sstream>
 #include <thread>
 
+#include "libanalysis/present/figure.hpp"
+#include "libanalysis/present/table.hpp"
 #include "libsim/contact/analytic.hpp"
 #include "libsim/contact/coefficients.hpp"
 #include "libsim/core/errors.hpp"
@@ -24,8 +26,13 @@
 #include "libsim/observe/energy.hpp"
 #include "libsim/run/run.hpp"
 #include "libsim/scene/scene.hpp"
+#include "studies/common.hpp"
 
-namespace granflow::sim::study {
+namespace granflow::studies::accuracy {
+
+using namespace granflow::sim;
+using present::Json;
+using present::num;
 
 namespace {
 
@@ -33,33 +40,42 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kSpacing = 1.002;  // glued disks at k (1 + 2 eps) d, eps = 0.001
 enum MeasureIndex { kEnPair, kEnBase, kPosition, kVelocity, kEnergy, kMeanE };
 
-std::string num(double x) { return format_number(x); }
-std::string g(double x, int digits = 3) {
-  if (std::isnan(x)) return "-";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
+std::string text(double x) { return format_number(x); }
+
+// The study's scenes are built as values, from the built-in defaults; the
+// free-flight mode is "step" or "jump" (checked by run_accuracy).
+Scene base_scene(const std::string& integrator, double dt, const std::string& mode) {
+  Scene s;
+  s.integrator = integrator;
+  s.dt = dt;
+  s.free_flight = mode == "jump" ? FreeFlightMode::jump : FreeFlightMode::step;
+  return s;
 }
 
-Scene make_scene(std::vector<std::string> sets) { return parse_scene_text("", "the accuracy study", sets); }
-
+Scene validated(Scene s) {
+  validate(s);
+  return s;
+}
 
 // One head-on collision at unit approach speed in the engine, touching down a
 // fraction of a step set by `gap`; returns e_n.
 double collision(const std::string& integrator, double dt, double gap, bool on_base, const std::string& mode) {
-  std::vector<std::string> sets{"effects.gravity=off", "initial.layout=list", "model.integrator=" + integrator,
-                                "numerics.free_flight=" + mode,
-                                "scene.dt=" + num(dt)};
+  Scene scene = base_scene(integrator, dt, mode);
+  scene.effects.gravity = false;
+  scene.layout = Layout::list;
   if (on_base) {
-    for (const std::string& s : {std::string("scene.n=1"), "initial.x=" + num(5 * kSpacing), "initial.y=" + num(1.0 + gap),
-                                 std::string("initial.v=-1")})
-      sets.push_back(s);
+    scene.n_given = 1;
+    scene.list_x = {5 * kSpacing};
+    scene.list_y = {1.0 + gap};
+    scene.list_v = {-1.0};
   } else {
-    for (const std::string& s : {std::string("scene.n=2"), std::string("effects.base=off"), "initial.x=5," + num(6.0 + gap),
-                                 std::string("initial.y=5,5"), std::string("initial.u=1,0")})
-      sets.push_back(s);
+    scene.n_given = 2;
+    scene.effects.base = false;
+    scene.list_x = {5.0, 6.0 + gap};
+    scene.list_y = {5.0, 5.0};
+    scene.list_u = {1.0, 0.0};
   }
-  Run run(make_scene(sets));
+  Run run(validated(std::move(scene)));
   const State& s = run.state();
   bool touched = false;
   const std::int64_t max_steps = std::llround(1.0 / dt) + 1000;  // the collision is over by t ~ 0.03
@@ -84,9 +100,15 @@ struct SingleEnd {
 
 // One disk released on the slope; x is followed unwrapped.
 SingleEnd single_disk(const AccuracyConfig& c, const std::string& integrator, double dt, const std::string& mode = "step") {
-  Run run(make_scene({"scene.n=1", "numerics.free_flight=" + mode, "scene.sin_theta=" + num(c.sin_theta_single), "initial.layout=list",
-                      "initial.x=" + num(c.x_single), "initial.y=" + num(c.y_single), "initial.u=" + num(c.u_single),
-                      "model.integrator=" + integrator, "scene.dt=" + num(dt), "scene.t_end=" + num(c.t_single)}));
+  Scene scene = base_scene(integrator, dt, mode);
+  scene.n_given = 1;
+  scene.sin_theta = c.sin_theta_single;
+  scene.layout = Layout::list;
+  scene.list_x = {c.x_single};
+  scene.list_y = {c.y_single};
+  scene.list_u = {c.u_single};
+  scene.t_end = c.t_single;
+  Run run(validated(std::move(scene)));
   const State& s = run.state();
   const double L = run.scene().L();
   double X = s.x[0];
@@ -101,11 +123,18 @@ SingleEnd single_disk(const AccuracyConfig& c, const std::string& integrator, do
 
 Scene flow_scene(const std::string& integrator, double dt, int seed, double t_end, const AccuracyConfig& c,
                  const std::string& mode) {
-  return make_scene({"scene.n_s=20", "numerics.free_flight=" + mode, "scene.rho=1", "scene.sin_theta=0.45", "scene.seed=" + std::to_string(seed),
-                                    "scene.t_end=" + num(t_end), "scene.dt=" + num(dt), "model.integrator=" + integrator,
-                                    "output.energy_every=" + num(c.sample_every), "output.snapshot_every=0",
-                                    "stop.mean_E_above=500", "stop.mean_E_below=1e-8",
-                                    "stop.below_after=" + num(std::min(c.t_warm, t_end))});
+  Scene s = base_scene(integrator, dt, mode);
+  s.n_s = 20;
+  s.rho_given = 1.0;
+  s.sin_theta = 0.45;
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.t_end = t_end;
+  s.energy_every = c.sample_every;
+  s.snapshot_every = 0.0;
+  s.stop_mean_E_above = 500.0;
+  s.stop_mean_E_below = 1e-8;
+  s.stop_below_after = std::min(c.t_warm, t_end);
+  return validated(std::move(s));
 }
 
 FlowResult flow(const AccuracyConfig& c, const std::string& integrator, double dt, int seeds, double t_end,
@@ -208,7 +237,7 @@ void time_points(const AccuracyConfig& c, std::vector<Point>& points) {
 void require_whole_steps(double t, double dt, const char* what) {
   const double steps = t / dt;
   if (std::abs(steps - std::nearbyint(steps)) > 1e-6 * steps)
-    throw InputError(std::string("accuracy: dt = ") + num(dt) + " does not divide " + what + " = " + num(t) +
+    throw InputError(std::string("accuracy: dt = ") + text(dt) + " does not divide " + what + " = " + text(t) +
                      " into whole steps; the errors compare states at the same time");
 }
 
@@ -266,6 +295,12 @@ std::string FlowResult::classes() const {
   add(accelerated, "accelerated");
   add(stopped, "static");
   return s;
+}
+
+std::vector<std::string> every_integrator() {
+  std::vector<std::string> out;
+  for (const IntegratorEntry& e : integrators()) out.emplace_back(e.name);
+  return out;
 }
 
 AccuracyConfig default_config() { return AccuracyConfig{}; }
@@ -344,10 +379,12 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
   };
   for (const auto& name : c.integrators)
     if (!make_integrator(name)) throw InputError("accuracy: unknown integrator '" + name + "'");
+  if (!make_integrator(c.ref_integrator))
+    throw InputError("accuracy: unknown reference integrator '" + c.ref_integrator + "'");
   for (const auto& mode : c.free_flights)
     if (mode != "step" && mode != "jump") throw InputError("accuracy: free flight '" + mode + "': must be step or jump");
   for (double dt : c.dts) {
-    if (!(dt > 0.0)) throw InputError("accuracy: dt = " + num(dt) + " must be positive");
+    if (!(dt > 0.0)) throw InputError("accuracy: dt = " + text(dt) + " must be positive");
     if (c.single) require_whole_steps(c.t_single, dt, "t_single");
     if (c.flow) require_whole_steps(c.t_flow, dt, "t_flow");
   }
@@ -359,7 +396,7 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
   r.en_base_analytic = contact::analytic_collision(coeff, 1.0).e_n;
 
   if (c.single) {
-    say("reference: one disk on the slope, " + c.ref_integrator + " at dt = " + num(c.dt_ref_single));
+    say("reference: one disk on the slope, " + c.ref_integrator + " at dt = " + text(c.dt_ref_single));
     const SingleEnd ref = single_disk(c, c.ref_integrator, c.dt_ref_single);
     r.ref_x = ref.x;
     r.ref_y = ref.y;
@@ -368,8 +405,8 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
     r.ref_travel = ref.travel;
   }
   if (c.flow) {
-    say("reference: uniform flow, " + std::to_string(c.seeds) + " seeds to t = " + num(c.t_flow) + ", " +
-        c.ref_integrator + " at dt = " + num(c.dt_ref_flow));
+    say("reference: uniform flow, " + std::to_string(c.seeds) + " seeds to t = " + text(c.t_flow) + ", " +
+        c.ref_integrator + " at dt = " + text(c.dt_ref_flow));
     r.ref_flow = flow(c, c.ref_integrator, c.dt_ref_flow, c.seeds, c.t_flow);
   }
 
@@ -382,14 +419,14 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
       p.free_flight = mode;
       for (double& e : p.error) e = kNaN;
       // Refused by check_dt() (the flow scene has every contact mode): not run.
-      Scene probe = make_scene({"model.integrator=" + name, "scene.dt=" + num(dt)});
+      const Scene probe = validated(base_scene(name, dt, "step"));
       p.stable = check_dt(probe).verdict != DtVerdict::unstable;
       if (!p.stable) {
-        say(name + " dt = " + num(dt) + ": beyond the stability bound, not run");
+        say(name + " dt = " + text(dt) + ": beyond the stability bound, not run");
         r.points.push_back(p);
         continue;
       }
-      say(name + " dt = " + num(dt) + (mode == "step" ? "" : ", free flight " + mode));
+      say(name + " dt = " + text(dt) + (mode == "step" ? "" : ", free flight " + mode));
       if (c.restitution) {
         p.en_pair = phase_averaged_e_n(name, dt, c.phases, false, mode);
         p.en_base = phase_averaged_e_n(name, dt, c.phases, true, mode);
@@ -444,6 +481,9 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
   return r;
 }
 
+// What the table shows of a number: three significant digits unless told.
+std::string g(double x, int digits = 3) { return num(x, digits); }
+
 std::string format_table(const AccuracyReport& r) {
   std::ostringstream o;
   const auto& c = r.config;
@@ -463,27 +503,21 @@ std::string format_table(const AccuracyReport& r) {
   o << "  cost: the flow scene timed in runs of its own (median of " << c.timing_repeats << " windows of "
     << c.timing_steps << " steps, interleaved over the points): wall and CPU seconds per unit simulated time,\n"
     << "        million moving-particle-steps per wall second, disk force evaluations per unit simulated time\n\n";
-  char line[400];
-  std::snprintf(line, sizeof line, "%-7s %-8s %-9s %-9s %-9s %-9s %-9s %-17s %-13s %-10s %-10s %-7s %-9s\n", "integ", "dt",
-                "en_pair", "en_base", "position", "velocity", "energy", "mean_E (noise)", "classes", "wall/time",
-                "cpu/time", "Mps/s", "evals/time");
-  o << line;
+  Table t = Table::fixed({"integ", "dt", "en_pair", "en_base", "position", "velocity", "energy", "mean_E (noise)", "classes",
+                          "wall/time", "cpu/time", "Mps/s", "evals/time"},
+                         {7, 8, 9, 9, 9, 9, 9, 17, 13, 10, 10, 7, 9});
   for (const Point& p : r.points) {
     if (!p.stable) {
-      std::snprintf(line, sizeof line, "%-7s %-8s beyond the stability bound (refused by granflow run)\n",
-                    label(p).c_str(), g(p.dt).c_str());
-      o << line;
+      t.row({label(p), g(p.dt), "beyond the stability bound (refused by granflow run)"});
       continue;
     }
     const std::string stat = std::isnan(p.error[kMeanE]) ? "-" : g(p.error[kMeanE], 2) + " (" + g(p.noise_mean_E, 2) + ")";
     const std::string cls = c.flow ? p.flow.classes() + (p.class_changed ? " *" : "") : "-";
-    std::snprintf(line, sizeof line, "%-7s %-8s %-9s %-9s %-9s %-9s %-9s %-17s %-13s %-10s %-10s %-7s %-9s\n",
-                  label(p).c_str(), g(p.dt).c_str(), g(p.error[kEnPair], 2).c_str(), g(p.error[kEnBase], 2).c_str(),
-                  g(p.error[kPosition], 2).c_str(), g(p.error[kVelocity], 2).c_str(), g(p.error[kEnergy], 2).c_str(),
-                  stat.c_str(), cls.c_str(), g(p.wall_per_time, 3).c_str(), g(p.cpu_per_time, 3).c_str(),
-                  g(p.particle_steps_per_s / 1e6, 3).c_str(), g(p.force_evaluations_per_time, 3).c_str());
-    o << line;
+    t.row({label(p), g(p.dt), g(p.error[kEnPair], 2), g(p.error[kEnBase], 2), g(p.error[kPosition], 2),
+           g(p.error[kVelocity], 2), g(p.error[kEnergy], 2), stat, cls, g(p.wall_per_time, 3), g(p.cpu_per_time, 3),
+           g(p.particle_steps_per_s / 1e6, 3), g(p.force_evaluations_per_time, 3)});
   }
+  o << t.text();
   o << "\n(* the class counts differ from the reference's)\n\nobserved order (nominal):\n";
   std::string current;
   for (const Order& ord : r.orders) {
@@ -520,128 +554,110 @@ std::string format_table(const AccuracyReport& r) {
   return o.str();
 }
 
-std::string to_json(const AccuracyReport& r) {
-  auto jnum = [](double x) { return std::isfinite(x) ? num(x) : std::string("null"); };
-  auto jstr = [](const std::string& s) {
-    std::string o = "\"";
-    for (char ch : s) {
-      if (ch == '"' || ch == '\\') o += '\\';
-      o += ch;
-    }
-    return o + "\"";
-  };
+Json to_json(const AccuracyReport& r) {
   const auto& c = r.config;
-  std::ostringstream o;
-  o << "{\n  \"config\": {\"integrators\": [";
-  for (std::size_t k = 0; k < c.integrators.size(); ++k) o << (k ? ", " : "") << jstr(c.integrators[k]);
-  o << "], \"dts\": [";
-  for (std::size_t k = 0; k < c.dts.size(); ++k) o << (k ? ", " : "") << jnum(c.dts[k]);
-  o << "], \"phases\": " << c.phases << ", \"sin_theta_single\": " << jnum(c.sin_theta_single)
-    << ", \"t_single\": " << jnum(c.t_single) << ", \"dt_ref_single\": " << jnum(c.dt_ref_single)
-    << ", \"ref_integrator\": " << jstr(c.ref_integrator) << ", \"seeds\": " << c.seeds << ", \"t_flow\": " << jnum(c.t_flow)
-    << ", \"t_warm\": " << jnum(c.t_warm) << ", \"dt_ref_flow\": " << jnum(c.dt_ref_flow)
-    << ", \"tolerance\": " << jnum(c.tolerance) << "},\n";
-  o << "  \"reference\": {\"en_pair\": " << jnum(r.en_pair_analytic) << ", \"en_base\": " << jnum(r.en_base_analytic)
-    << ", \"single\": {\"x\": " << jnum(r.ref_x) << ", \"y\": " << jnum(r.ref_y) << ", \"speed\": " << jnum(r.ref_speed)
-    << ", \"E\": " << jnum(r.ref_E) << ", \"travel\": " << jnum(r.ref_travel)
-    << ", \"estimated_error\": " << jnum(r.ref_single_error) << "}, \"flow\": {\"mean_E\": " << jnum(r.ref_flow.mean_E)
-    << ", \"se\": " << jnum(r.ref_flow.se) << ", \"classes\": " << jstr(r.ref_flow.classes()) << "}},\n";
-  o << "  \"points\": [\n";
-  for (std::size_t k = 0; k < r.points.size(); ++k) {
-    const Point& p = r.points[k];
-    o << "    {\"integrator\": " << jstr(p.integrator) << ", \"dt\": " << jnum(p.dt)
-      << ", \"free_flight\": " << jstr(p.free_flight)
-      << ", \"stable\": " << (p.stable ? "true" : "false") << ", \"en_pair\": " << jnum(p.en_pair)
-      << ", \"en_base\": " << jnum(p.en_base) << ", \"errors\": {";
-    for (int m = 0; m < kMeasureCount; ++m) o << (m ? ", " : "") << "\"" << kMeasures[m] << "\": " << jnum(p.error[m]);
-    o << "}, \"noise_mean_E\": " << jnum(p.noise_mean_E) << ", \"mean_E\": " << jnum(p.flow.mean_E)
-      << ", \"mean_E_se\": " << jnum(p.flow.se) << ", \"classes\": " << jstr(p.flow.classes())
-      << ", \"class_changed\": " << (p.class_changed ? "true" : "false")
-      << ", \"wall_per_unit_time\": " << jnum(p.wall_per_time) << ", \"cpu_per_unit_time\": " << jnum(p.cpu_per_time)
-      << ", \"force_evaluations_per_unit_time\": " << jnum(p.force_evaluations_per_time)
-      << ", \"particle_steps_per_s\": " << jnum(p.particle_steps_per_s)
-      << ", \"cpu_particle_steps_per_s\": " << jnum(p.cpu_particle_steps_per_s) << "}"
-      << (k + 1 < r.points.size() ? "," : "")
-      << "\n";
+  Json j = Json::object();
+  j["config"] = Json::object({{"integrators", Json(c.integrators)}, {"dts", Json(c.dts)}, {"phases", c.phases},
+                              {"sin_theta_single", c.sin_theta_single}, {"t_single", c.t_single},
+                              {"dt_ref_single", c.dt_ref_single}, {"ref_integrator", c.ref_integrator},
+                              {"seeds", c.seeds}, {"t_flow", c.t_flow}, {"t_warm", c.t_warm},
+                              {"dt_ref_flow", c.dt_ref_flow}, {"tolerance", c.tolerance}});
+  j["reference"] = Json::object(
+      {{"en_pair", r.en_pair_analytic}, {"en_base", r.en_base_analytic},
+       {"single", Json::object({{"x", r.ref_x}, {"y", r.ref_y}, {"speed", r.ref_speed}, {"E", r.ref_E},
+                                {"travel", r.ref_travel}, {"estimated_error", r.ref_single_error}})},
+       {"flow", Json::object({{"mean_E", r.ref_flow.mean_E}, {"se", r.ref_flow.se}, {"classes", r.ref_flow.classes()}})}});
+  Json points = Json::array();
+  for (const Point& p : r.points) {
+    Json errors = Json::object();
+    for (int m = 0; m < kMeasureCount; ++m) errors[kMeasures[m]] = p.error[m];
+    points.push(Json::object(
+        {{"integrator", p.integrator}, {"dt", p.dt}, {"free_flight", p.free_flight}, {"stable", p.stable},
+         {"en_pair", p.en_pair}, {"en_base", p.en_base}, {"errors", errors}, {"noise_mean_E", p.noise_mean_E},
+         {"mean_E", p.flow.mean_E}, {"mean_E_se", p.flow.se}, {"classes", p.flow.classes()},
+         {"class_changed", p.class_changed}, {"wall_per_unit_time", p.wall_per_time},
+         {"cpu_per_unit_time", p.cpu_per_time}, {"force_evaluations_per_unit_time", p.force_evaluations_per_time},
+         {"particle_steps_per_s", p.particle_steps_per_s}, {"cpu_particle_steps_per_s", p.cpu_particle_steps_per_s}}));
   }
-  o << "  ],\n  \"orders\": [\n";
-  for (std::size_t k = 0; k < r.orders.size(); ++k) {
-    const Order& ord = r.orders[k];
-    o << "    {\"integrator\": " << jstr(ord.integrator) << ", \"measure\": " << jstr(ord.measure)
-      << ", \"nominal\": " << ord.nominal << ", \"observed\": " << jnum(ord.observed) << ", \"points\": " << ord.points
-      << "}" << (k + 1 < r.orders.size() ? "," : "") << "\n";
-  }
-  o << "  ],\n  \"recommended\": ";
+  j["points"] = points;
+  Json orders = Json::array();
+  for (const Order& o : r.orders)
+    orders.push(Json::object({{"integrator", o.integrator}, {"measure", o.measure}, {"nominal", o.nominal},
+                              {"observed", o.observed}, {"points", o.points}}));
+  j["orders"] = orders;
   if (r.recommended)
-    o << "{\"integrator\": " << jstr(r.recommended->integrator) << ", \"dt\": " << jnum(r.recommended->dt)
-      << ", \"free_flight\": " << jstr(r.recommended->free_flight)
-      << ", \"cpu_per_unit_time\": " << jnum(r.recommended->cpu_per_time)
-      << ", \"wall_per_unit_time\": " << jnum(r.recommended->wall_per_time)
-      << ", \"speedup_vs_gear3_dt_1e-4\": " << jnum(r.speedup_vs_gear3_1e4)
-      << ", \"wall_speedup_vs_gear3_dt_1e-4\": " << jnum(r.wall_speedup_vs_gear3_1e4) << "}";
+    j["recommended"] = Json::object({{"integrator", r.recommended->integrator}, {"dt", r.recommended->dt},
+                                     {"free_flight", r.recommended->free_flight},
+                                     {"cpu_per_unit_time", r.recommended->cpu_per_time},
+                                     {"wall_per_unit_time", r.recommended->wall_per_time},
+                                     {"speedup_vs_gear3_dt_1e-4", r.speedup_vs_gear3_1e4},
+                                     {"wall_speedup_vs_gear3_dt_1e-4", r.wall_speedup_vs_gear3_1e4}});
   else
-    o << "null";
-  o << ",\n  \"footer\": " << jstr(r.footer) << "\n}\n";
-  return o.str();
+    j["recommended"] = nullptr;
+  j["footer"] = r.footer;
+  return j;
 }
 
+namespace {
+
+// The accuracy figures' look: PNG only, the default font at 10.
+std::string png_terminal(const std::string&, int width, int height) {
+  return present::fmt("set terminal pngcairo size %d,%d font ',10'\n", width, height);
+}
+
+}  // namespace
+
 std::string write_plots(const AccuracyReport& r, const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError("--plots " + dir + ": cannot create the directory (" + ec.message() + ")");
-  {
-    std::ofstream d(dir + "/accuracy.dat");
-    if (!d) throw InputError("--plots " + dir + ": cannot write accuracy.dat");
-    d << "# one block per integrator (gnuplot index); columns: dt, wall s per unit time, then relative errors\n";
-    d << "# dt wall en_pair en_base position velocity energy mean_E noise_mean_E cpu\n";
-    for (const auto& name : r.config.integrators) {
-      d << "# " << name << "\n";
-      for (const Point& p : r.points) {
-        if (p.integrator != name || !p.stable) continue;
-        d << num(p.dt) << " " << num(p.wall_per_time);
-        for (int m = 0; m < kMeasureCount; ++m) d << " " << (std::isnan(p.error[m]) || p.error[m] <= 0 ? "NaN" : num(p.error[m]));
-        d << " " << num(p.noise_mean_E) << " " << num(p.cpu_per_time) << "\n";
-      }
-      d << "\n\n";
+  std::string d = "# one block per integrator (gnuplot index); columns: dt, wall s per unit time, then relative errors\n"
+                  "# dt wall en_pair en_base position velocity energy mean_E noise_mean_E cpu\n";
+  for (const auto& name : r.config.integrators) {
+    d += "# " + name + "\n";
+    for (const Point& p : r.points) {
+      if (p.integrator != name || !p.stable) continue;
+      d += text(p.dt) + " " + text(p.wall_per_time);
+      for (int m = 0; m < kMeasureCount; ++m) d += " " + (std::isnan(p.error[m]) || p.error[m] <= 0 ? "NaN" : text(p.error[m]));
+      d += " " + text(p.noise_mean_E) + " " + text(p.cpu_per_time) + "\n";
     }
+    d += "\n\n";
   }
-  std::ofstream(dir + "/accuracy.txt") << format_table(r);  // the same study, whole, beside its figures
-  std::ofstream(dir + "/accuracy.json") << to_json(r);
-  std::ofstream gp(dir + "/work_precision.gp");
-  gp << "# granflow accuracy: work-precision diagram (error against wall time) and error against dt.\n"
-     << "# Run: gnuplot work_precision.gp (in this directory).\n"
-     << "set datafile missing 'NaN'\nset logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
-     << "set key bottom left font ',9'\nset grid\n";
-  auto panels = [&](const char* out, const char* xlabel, int xcol) {
-    gp << "set terminal pngcairo size 1500,950 font ',10'\nset output '" << out << "'\n"
-       << "set multiplot layout 2,3 title 'granflow accuracy (" << r.config.seeds << " seeds, t_{flow} = "
-       << g(r.config.t_flow) << ")'\n";
+  write_text_file(dir + "/accuracy.dat", d);  // creates DIR
+  write_text_file(dir + "/accuracy.txt", format_table(r));  // the same study, whole, beside its figures
+  write_text_file(dir + "/accuracy.json", to_json(r).dump());
+  // Six panels, one per measure: every integrator's error against x (column xcol of accuracy.dat).
+  auto panels = [&](const char* name, const char* xlabel, int xcol) {
+    std::string body = "set multiplot layout 2,3 title 'granflow accuracy (" + std::to_string(r.config.seeds) +
+                       " seeds, t_{flow} = " + g(r.config.t_flow) + ")'\n";
     for (int m = 0; m < kMeasureCount; ++m) {
-      gp << "set title '" << kMeasures[m] << "' noenhanced\nset xlabel '" << xlabel << "'\nset ylabel 'relative error'\n";
-      gp << "plot ";
+      body += std::string("set title '") + kMeasures[m] + "' noenhanced\nset xlabel '" + xlabel +
+              "'\nset ylabel 'relative error'\nplot ";
       for (std::size_t k = 0; k < r.config.integrators.size(); ++k)
-        gp << (k ? ", " : "") << "'accuracy.dat' index " << k << " using " << xcol << ":" << (3 + m)
-           << " with linespoints lw 2 title '" << r.config.integrators[k] << "'";
+        body += present::fmt("%s'accuracy.dat' index %zu using %d:%d with linespoints lw 2 title '%s'", k ? ", " : "", k,
+                             xcol, 3 + m, r.config.integrators[k].c_str());
       if (m == kMeanE)
         for (std::size_t k = 0; k < r.config.integrators.size(); ++k)
-          gp << ", 'accuracy.dat' index " << k << " using " << xcol << ":9 with lines dt 2 lc " << k + 1
-             << " title '" << r.config.integrators[k] << " noise'";
-      if (r.config.tolerance > 0) gp << ", " << num(r.config.tolerance) << " with lines lc 'black' dt 3 title 'tolerance'";
-      gp << "\n";
+          body += present::fmt(", 'accuracy.dat' index %zu using %d:9 with lines dt 2 lc %zu title '%s noise'", k, xcol,
+                               k + 1, r.config.integrators[k].c_str());
+      if (r.config.tolerance > 0) body += ", " + text(r.config.tolerance) + " with lines lc 'black' dt 3 title 'tolerance'";
+      body += "\n";
     }
-    gp << "unset multiplot\n";
+    return present::Figure{name, body + "unset multiplot\n", 1500, 950};
   };
-  panels("work_precision.png", "wall seconds per unit simulated time", 2);
-  panels("work_precision_cpu.png", "CPU seconds per unit simulated time", 10);
-  panels("error_vs_dt.png", "dt", 1);
-  gp.close();
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
-    return "wrote " + dir + "/accuracy.dat and work_precision.gp; gnuplot not found, so no PNG";
-  const std::string cmd = "cd '" + dir + "' && gnuplot work_precision.gp 2> gnuplot.log";
-  if (std::system(cmd.c_str()) != 0)
-    return "wrote " + dir + "/accuracy.dat and work_precision.gp; gnuplot failed (see " + dir + "/gnuplot.log)";
+  const std::vector<present::Figure> figures{panels("work_precision", "wall seconds per unit simulated time", 2),
+                                             panels("work_precision_cpu", "CPU seconds per unit simulated time", 10),
+                                             panels("error_vs_dt", "dt", 1)};
+  const present::FigureLook look{{"png"}, &png_terminal, ""};
+  write_text_file(dir + "/work_precision.gp",
+                  present::gnuplot_script("# granflow accuracy: work-precision diagram (error against wall time) and error "
+                                          "against dt.\n# Run: gnuplot work_precision.gp (in this directory).\n"
+                                          "set datafile missing 'NaN'\nset logscale xy\nset format y '10^{%L}'\nset "
+                                          "format x '10^{%L}'\nset key bottom left font ',9'\nset grid\n",
+                                          figures, look));
+  try {
+    present::run_gnuplot("gnuplot", dir, "work_precision.gp", present::figure_files(figures, look));
+  } catch (const present::FigureError& e) {
+    return "wrote " + dir + "/accuracy.dat and work_precision.gp; no figures: " + e.what();
+  }
   return "wrote " + dir + "/work_precision.png, work_precision_cpu.png and error_vs_dt.png (data accuracy.dat, script work_precision.gp; the table and JSON in accuracy.txt, accuracy.json)";
 }
 
-}  // namespace granflow::sim::study
+}  // namespace granflow::studies::accuracy

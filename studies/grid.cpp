@@ -1,4 +1,4 @@
-#include "cli/studies/grid.hpp"
+#include "studies/grid.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/studies/common.hpp"
+#include "studies/common.hpp"
 #include "libanalysis/clusters/cluster.hpp"
 #include "libanalysis/fits/power_law.hpp"
 #include "libanalysis/lifetimes/exponential.hpp"

@@ -1,9 +1,9 @@
-#include "cli/studies/restitution.hpp"
+#include "studies/restitution.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "cli/studies/grid.hpp"
+#include "studies/grid.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
 #include "libsim/run/run.hpp"

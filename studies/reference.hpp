@@ -6,9 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "cli/studies/json.hpp"
+#include "libanalysis/present/json.hpp"
 
 namespace granflow::studies {
+
+using present::Json;  // the one JSON writer (libanalysis/present)
 
 struct ReferenceEntry {
   std::string id;                            // the INI section, e.g. "regimes.A_upper"

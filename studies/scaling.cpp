@@ -1,10 +1,10 @@
-#include "cli/studies/scaling.hpp"
+#include "studies/scaling.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "cli/studies/grid.hpp"
+#include "studies/grid.hpp"
 #include "libanalysis/report/analyze.hpp"
 #include "libanalysis/report/run_memory.hpp"
 #include "libsim/core/errors.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/studies/common.hpp"
+#include "studies/common.hpp"
 
 namespace granflow::studies {
 

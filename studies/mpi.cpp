@@ -1,4 +1,4 @@
-#include "cli/studies/mpi.hpp"
+#include "studies/mpi.hpp"
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-#include "cli/studies/record.hpp"
+#include "studies/record.hpp"
 
 #include <charconv>
 #include <cmath>

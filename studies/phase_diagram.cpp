@@ -1,9 +1,9 @@
-#include "cli/studies/phase_diagram.hpp"
+#include "studies/phase_diagram.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "cli/studies/grid.hpp"
+#include "studies/grid.hpp"
 #include "libanalysis/energy/trend.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"

@@ -27,10 +27,15 @@
 #include <string>
 #include <vector>
 
-namespace granflow::sim::study {
+#include "libanalysis/present/json.hpp"
+
+namespace granflow::studies::accuracy {
+
+// The name of every integrator of the registry, in its order.
+std::vector<std::string> every_integrator();
 
 struct AccuracyConfig {
-  std::vector<std::string> integrators{"gear3", "gear6", "verlet"};
+  std::vector<std::string> integrators = every_integrator();  // the registry's (libsim/integrate/registry.cpp)
   std::vector<double> dts{1e-5, 4e-5, 1e-4, 4e-4, 1e-3, 2e-3};  // about two a decade, dividing t_single and t_flow
   // numerics.free_flight of each point: step (every disk every step) and/or
   // jump (free flight in one jump); the references are always stepped.
@@ -123,12 +128,12 @@ std::optional<Point> cheapest_meeting(const std::vector<Point>& points, double t
 std::vector<Order> observed_orders(const std::vector<Point>& points, double floor);
 
 std::string format_table(const AccuracyReport& r);
-std::string to_json(const AccuracyReport& r);
-// Writes DIR/accuracy.dat, DIR/work_precision.gp and runs gnuplot on it for
-// DIR/work_precision.png (error against wall time) and DIR/error_vs_dt.png;
-// also DIR/work_precision_cpu.png (against CPU time), the table and the JSON
-// (DIR/accuracy.txt, DIR/accuracy.json).
+present::Json to_json(const AccuracyReport& r);
+// Writes DIR/accuracy.dat, DIR/work_precision.gp and runs gnuplot on it
+// (present::run_gnuplot) for DIR/work_precision.png (error against wall time)
+// and DIR/error_vs_dt.png; also DIR/work_precision_cpu.png (against CPU
+// time), the table and the JSON (DIR/accuracy.txt, DIR/accuracy.json).
 // Returns what it did (or why gnuplot did not run).
 std::string write_plots(const AccuracyReport& r, const std::string& dir);
 
-}  // namespace granflow::sim::study
+}  // namespace granflow::studies::accuracy

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/studies/common.hpp"
+#include "studies/common.hpp"
 
 namespace granflow::studies {
 

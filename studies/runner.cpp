@@ -1,4 +1,4 @@
-#include "cli/studies/runner.hpp"
+#include "studies/runner.hpp"
 
 #include <unistd.h>
 
@@ -18,8 +18,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "cli/progress.hpp"
-#include "cli/studies/mpi.hpp"
+#include "studies/progress.hpp"
+#include "studies/mpi.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/random.hpp"
 
@@ -88,54 +88,6 @@ void save_task(const std::string& dir, const Task& t, const Record& result) {
   file.set("input", input_hash(t));
   write_file_atomic(task_path(dir, t), file.to_text() + result.to_text());
 }
-
-// ---- progress on stderr: tasks done, running, left, ETA ----
-
-class Progress {
- public:
-  Progress(std::string label, bool quiet, std::size_t total, std::size_t reused)
-      : label_(std::move(label)), quiet_(quiet), tty_(isatty(2) != 0), total_(total), reused_(reused) {}
-
-  void show(std::size_t done_now, std::size_t running, bool final_line = false) {
-    if (quiet_) return;
-    const auto now = Clock::now();
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const std::size_t done = reused_ + done_now, left = total_ - done - running;
-    if (!final_line) {
-      // On a terminal: twice a second. Into a file: the first line, then every
-      // tenth of the tasks or every minute.
-      const double since = std::chrono::duration<double>(now - last_).count();
-      const bool due = tty_ ? since >= 0.5
-                            : (!shown_ || since >= 60.0 || done * 10 / std::max<std::size_t>(total_, 1) > decile_);
-      if (!due) return;
-    } else if (!tty_ && shown_ && done == last_done_ && running == 0) {
-      return;  // the last line said it all
-    }
-    last_done_ = done;
-    decile_ = done * 10 / std::max<std::size_t>(total_, 1);
-    last_ = now;
-    shown_ = true;
-    std::string eta = "-";
-    const std::size_t todo = total_ - reused_;
-    if (done_now > 0 && todo > done_now) eta = cli::clock_text(elapsed * static_cast<double>(todo - done_now) / static_cast<double>(done_now));
-    else if (todo == done_now) eta = "0m00s";
-    char line[512];
-    std::snprintf(line, sizeof line, "%s: %zu/%zu tasks done%s, %zu running, %zu left; elapsed %s, ETA %s", label_.c_str(),
-                  done, total_, reused_ ? (" (" + std::to_string(reused_) + " from an earlier run)").c_str() : "", running,
-                  left, cli::clock_text(elapsed).c_str(), eta.c_str());
-    if (tty_) std::fprintf(stderr, "\r%s\033[K%s", line, final_line ? "\n" : "");
-    else std::fprintf(stderr, "%s\n", line);
-    std::fflush(stderr);
-  }
-
- private:
-  std::string label_;
-  bool quiet_, tty_;
-  std::size_t total_, reused_;
-  std::size_t decile_ = 0, last_done_ = 0;
-  bool shown_ = false;
-  Clock::time_point start_ = Clock::now(), last_ = Clock::now();
-};
 
 // ---- the shared state of one process's workers ----
 
@@ -322,7 +274,7 @@ EnsembleOutcome run_ensemble_here(const std::vector<Task>& tasks, const std::fun
       }
     pending.push_back(i);
   }
-  Progress progress(options.label, options.quiet, tasks.size(), out.reused);
+  TaskProgress progress(options.label, options.quiet, tasks.size(), out.reused);
   std::atomic<std::size_t> next{0};  // into pending: local threads and remote ranks draw from it alike
   auto draw = [&]() -> std::optional<std::size_t> {
     if (sh.abort) return std::nullopt;

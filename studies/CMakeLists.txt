@@ -1,5 +1,7 @@
-# granflow_studies: the paper's studies (restitution, regimes, phase diagram,
-# scaling) and the one ensemble runner behind them (threads, optional MPI).
+# granflow_studies: every study of granflow (restitution, regimes, phase
+# diagram, scaling, and the work-precision study behind `granflow accuracy`),
+# the one ensemble runner behind them (threads, optional MPI) and their progress
+# lines. Tables, JSON and figures go through libanalysis/present.
 # The granflow program's study commands and tests/studies link it.
 find_package(Threads REQUIRED)
 find_package(MPI QUIET COMPONENTS C)
@@ -13,16 +15,16 @@ add_library(granflow_studies STATIC
   record.cpp
   runner.cpp
   mpi.cpp
-  json.cpp
   grid.cpp
   reference.cpp
   common.cpp
   restitution.cpp
   regimes.cpp
   phase_diagram.cpp
-  scaling.cpp)
+  scaling.cpp
+  accuracy.cpp)
 add_library(granflow::studies ALIAS granflow_studies)
-target_link_libraries(granflow_studies PUBLIC granflow::sim granflow::analysis granflow::report Threads::Threads)
+target_link_libraries(granflow_studies PUBLIC granflow::sim granflow::analysis granflow::report granflow::present Threads::Threads)
 set(GRANFLOW_REFERENCE_FILE ${PROJECT_SOURCE_DIR}/datasets/reference/paper.ini)
 target_compile_definitions(granflow_studies PRIVATE
   GRANFLOW_REFERENCE_SOURCE="${GRANFLOW_REFERENCE_FILE}"

@@ -1,4 +1,4 @@
-#include "cli/studies/reference.hpp"
+#include "studies/reference.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <utility>
 
-#include "cli/studies/record.hpp"
+#include "studies/record.hpp"
 #include "libsim/core/errors.hpp"
 
 #ifndef GRANFLOW_REFERENCE_SOURCE

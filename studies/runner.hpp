@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/studies/record.hpp"
+#include "studies/record.hpp"
 
 namespace granflow::studies {
 

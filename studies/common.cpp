@@ -1,0 +1,69 @@
+#include "studies/common.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "libanalysis/present/figure.hpp"
+#include "libsim/core/errors.hpp"
+
+namespace granflow::studies {
+
+Json run_info_json(const EnsembleOutcome& e) {
+  Json o = Json::object();
+  o["tasks"] = e.results.size();
+  return o;
+}
+
+std::string cost_line(const std::string& label, const EnsembleOutcome& e) {
+  const long t = static_cast<long>(e.wall_seconds + 0.5);
+  std::string per_rank;
+  if (e.ranks > 1) {
+    per_rank = " (tasks per rank:";
+    for (std::size_t k = 0; k < e.tasks_per_rank.size(); ++k) per_rank += fmt(" %zu", e.tasks_per_rank[k]);
+    per_rank += ")";
+  }
+  return fmt("%s: %zu tasks, %zu run now and %zu reused, in %ldm%02lds (%.1f s) on %d thread%s x %d rank%s", label.c_str(),
+             e.results.size(), e.computed, e.reused, t / 60, t % 60, e.wall_seconds, e.jobs, e.jobs == 1 ? "" : "s",
+             e.ranks, e.ranks == 1 ? "" : "s") + per_rank;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) throw sim::InputError("cannot create '" + parent.string() + "': " + ec.message());
+  }
+  write_file_atomic(path, text);
+}
+
+namespace {
+
+// The studies' look: sans 10, and each figure's multiplot closed after its body.
+std::string terminal(const std::string& format, int width, int height) {
+  return format == "png" ? fmt("set terminal pngcairo size %d,%d font 'sans,10'\n", width, height)
+                         : fmt("set terminal svg size %d,%d font 'sans,10'\n", width, height);
+}
+
+}  // namespace
+
+bool gnuplot_figure(const std::string& dir, const std::string& name, const std::string& body, int width, int height) {
+  const present::FigureLook look{{"png", "svg"}, &terminal, "\nunset multiplot\nset output\n"};
+  const std::vector<present::Figure> figures{{name, body, width, height}};
+  write_text_file(dir + "/" + name + ".gp",
+                  present::gnuplot_script("# " + name + ": written by granflow; `gnuplot " + name + ".gp` redraws " + name +
+                                              ".png and " + name + ".svg\n",
+                                          figures, look));
+  try {
+    present::run_gnuplot("gnuplot", dir, name + ".gp", present::figure_files(figures, look));
+  } catch (const present::FigureError& e) {
+    std::fprintf(stderr, "granflow: %s; %s/%s.gp is kept for a later run\n", e.what(), dir.c_str(), name.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace granflow::studies
