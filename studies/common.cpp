@@ -11,6 +11,17 @@
 
 namespace granflow::studies {
 
+sim::Scene user_scene(const StudyOptions& o) {
+  sim::Scene s;
+  for (const std::string& set : o.sets) sim::apply_override(s, set);
+  return s;
+}
+
+sim::Scene validated(sim::Scene s) {
+  sim::validate(s);
+  return s;
+}
+
 Json run_info_json(const EnsembleOutcome& e) {
   Json o = Json::object();
   o["tasks"] = e.results.size();

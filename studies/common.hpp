@@ -9,6 +9,7 @@
 #include "libanalysis/present/table.hpp"
 #include "studies/reference.hpp"
 #include "studies/runner.hpp"
+#include "libsim/scene/scene.hpp"
 
 namespace granflow::studies {
 
@@ -25,6 +26,14 @@ struct StudyOptions {
   std::string reference;         // --reference FILE; empty: Reference::default_path()
   std::vector<std::string> sets; // --set section.key=value applied to every task's scene
 };
+
+// A study's scene as a value: the built-in defaults with the user's --set
+// applied (sim::apply_override, which names a bad key or value as a scene file
+// would). The study then sets its own fields, which win, and validates it
+// (validated()); a scene is turned into text only where it is stored (the
+// task's input, sim::scene_text).
+sim::Scene user_scene(const StudyOptions& o);
+sim::Scene validated(sim::Scene s);
 
 // The study's own description for JSON (no wall times: equal results give equal files).
 Json run_info_json(const EnsembleOutcome& e);

@@ -36,16 +36,24 @@ std::string task_id(const Spec& s) {
 }
 
 sim::Scene point_scene(const PhaseDiagramOptions& o, const Spec& sp, std::uint64_t seed) {
-  std::vector<std::string> sets = o.study.sets;
-  const auto f = [](double x) { return sim::format_number(x); };
-  for (const std::string& x : std::initializer_list<std::string>{fmt("scene.n_s=%d", o.n_s), "scene.rho=" + f(sp.rho), "scene.sin_theta=" + f(sp.sin_theta),
-        "scene.alpha=" + f(o.alpha), fmt("scene.seed=%llu", static_cast<unsigned long long>(seed)), "scene.t_end=" + f(o.t_max),
-        std::string("initial.layout=paper"), std::string("initial.u0=0"), std::string("initial.v0=0"),
-        std::string("output.energy_every=1"), std::string("output.snapshot_every=0"), std::string("output.track="),
-        std::string("output.checkpoint_wall=0"), "stop.mean_E_above=" + f(o.accelerated_above),
-        "stop.mean_E_below=" + f(o.static_below), "stop.below_after=" + f(o.below_after)})
-    sets.push_back(x);
-  return sim::parse_scene_text("", "the phase-diagram study", sets);
+  sim::Scene s = user_scene(o.study);
+  s.n_s = o.n_s;
+  s.rho_given = sp.rho;
+  s.sin_theta = sp.sin_theta;
+  s.alpha = o.alpha;
+  s.seed = seed;
+  s.t_end = o.t_max;
+  s.layout = sim::Layout::paper;
+  s.u0 = 0.0;
+  s.v0 = 0.0;
+  s.energy_every = 1.0;
+  s.snapshot_every = 0.0;
+  s.track.clear();
+  s.checkpoint_wall = 0.0;
+  s.stop_mean_E_above = o.accelerated_above;
+  s.stop_mean_E_below = o.static_below;
+  s.stop_below_after = o.below_after;
+  return validated(std::move(s));
 }
 
 bool near(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
@@ -312,56 +320,29 @@ Json phase_diagram_json(const PhaseDiagramResult& r) {
   const auto& o = r.options;
   Json j = Json::object();
   j["study"] = "phase-diagram";
-  Json p = Json::object();
-  p["sin_theta"] = Json(o.sin_theta);
-  p["rho"] = Json(o.rho);
-  p["trials"] = o.trials;
-  p["t_max"] = o.t_max;
-  p["accelerated_above"] = o.accelerated_above;
-  p["static_below"] = o.static_below;
-  p["below_after"] = o.below_after;
-  p["n_s"] = o.n_s;
-  p["L"] = 1.002 * o.n_s;
-  p["alpha"] = o.alpha;
-  p["trend_alpha"] = o.trend_alpha;
-  p["seed"] = static_cast<std::int64_t>(o.study.seed);
+  Json p = Json::object({{"sin_theta", Json(o.sin_theta)}, {"rho", Json(o.rho)}, {"trials", o.trials},
+                         {"t_max", o.t_max}, {"accelerated_above", o.accelerated_above},
+                         {"static_below", o.static_below}, {"below_after", o.below_after}, {"n_s", o.n_s},
+                         {"L", 1.002 * o.n_s}, {"alpha", o.alpha}, {"trend_alpha", o.trend_alpha},
+                         {"seed", static_cast<std::int64_t>(o.study.seed)}});
   j["parameters"] = p;
   Json pts = Json::array();
   for (const auto& q : r.points) {
-    Json x = Json::object();
-    x["sin_theta"] = q.sin_theta;
-    x["rho"] = q.rho;
-    x["n"] = q.n;
-    x["runs"] = q.runs;
-    x["accelerated"] = q.accelerated;
-    x["uniform"] = q.uniform;
-    x["static"] = q.static_;
-    x["failed"] = q.failed;
-    x["class"] = q.cls;
-    x["mean_E_uniform"] = q.mean_E_uniform;
-    x["trend_accelerated"] = q.trend_accelerated;
-    x["trend_uniform"] = q.trend_uniform;
-    x["trend_undecided"] = q.trend_undecided;
-    x["trend_class"] = q.trend_cls;
-    x["disagree"] = q.disagree;
+    Json x = Json::object({{"sin_theta", q.sin_theta}, {"rho", q.rho}, {"n", q.n}, {"runs", q.runs},
+                           {"accelerated", q.accelerated}, {"uniform", q.uniform}, {"static", q.static_},
+                           {"failed", q.failed}, {"class", q.cls}, {"mean_E_uniform", q.mean_E_uniform},
+                           {"trend_accelerated", q.trend_accelerated}, {"trend_uniform", q.trend_uniform},
+                           {"trend_undecided", q.trend_undecided}, {"trend_class", q.trend_cls},
+                           {"disagree", q.disagree}});
     pts.push(std::move(x));
   }
   j["points"] = pts;
   Json runs = Json::array();
   for (const auto& x : r.runs) {
-    Json y = Json::object();
-    y["sin_theta"] = x.sin_theta;
-    y["rho"] = x.rho;
-    y["trial"] = x.trial;
-    y["class"] = x.cls;
-    y["t_end"] = x.t_end;
-    y["final_E"] = x.final_E;
-    y["max_E"] = x.max_E;
-    y["mean_E_late"] = x.mean_E_late;
-    y["trend_class"] = x.trend_cls;
-    y["E_slope"] = x.E_slope;
-    y["E_slope_error"] = x.E_slope_error;
-    y["E_trend_p"] = x.E_trend_p;
+    Json y = Json::object({{"sin_theta", x.sin_theta}, {"rho", x.rho}, {"trial", x.trial}, {"class", x.cls},
+                           {"t_end", x.t_end}, {"final_E", x.final_E}, {"max_E", x.max_E},
+                           {"mean_E_late", x.mean_E_late}, {"trend_class", x.trend_cls}, {"E_slope", x.E_slope},
+                           {"E_slope_error", x.E_slope_error}, {"E_trend_p", x.E_trend_p}});
     runs.push(std::move(y));
   }
   j["runs"] = runs;

@@ -199,13 +199,9 @@ std::string comparisons_text(const std::vector<Comparison>& cs) {
 Json comparisons_json(const std::vector<Comparison>& cs) {
   Json a = Json::array();
   for (const auto& c : cs) {
-    Json o = Json::object();
-    o["id"] = c.id;
-    o["quantity"] = c.quantity;
-    o["paper"] = c.paper;
-    o["measured"] = c.measured;
-    o["verdict"] = to_string(c.verdict) == "DISAGREE" ? std::string("disagree") : to_string(c.verdict);
-    o["where"] = c.where;
+    Json o = Json::object({{"id", c.id}, {"quantity", c.quantity}, {"paper", c.paper}, {"measured", c.measured},
+                           {"verdict", to_string(c.verdict) == "DISAGREE" ? std::string("disagree") : to_string(c.verdict)},
+                           {"where", c.where}});
     if (!c.note.empty()) o["note"] = c.note;
     a.push(std::move(o));
   }

@@ -45,14 +45,19 @@ std::string task_id(const Start& s) {
 }
 
 sim::Scene start_scene(const RegimesOptions& o, const Start& st, std::uint64_t seed) {
-  std::vector<std::string> sets = o.study.sets;
-  const auto f = [](double x) { return sim::format_number(x); };
-  for (const std::string& x : std::initializer_list<std::string>{std::string("scene.n=1"), fmt("scene.n_s=%d", o.n_s), "scene.sin_theta=" + f(st.sin_theta),
-        "scene.alpha=" + f(o.alpha), fmt("scene.seed=%llu", static_cast<unsigned long long>(seed)), "scene.t_end=" + f(o.t_max),
-        std::string("initial.layout=paper"), "initial.u0=" + f(st.u0), "initial.v0=" + f(st.v0),
-        std::string("output.snapshot_every=0"), std::string("output.checkpoint_wall=0")})
-    sets.push_back(x);
-  return sim::parse_scene_text("", "the regimes study", sets);
+  sim::Scene s = user_scene(o.study);
+  s.n_given = 1;
+  s.n_s = o.n_s;
+  s.sin_theta = st.sin_theta;
+  s.alpha = o.alpha;
+  s.seed = seed;
+  s.t_end = o.t_max;
+  s.layout = sim::Layout::paper;
+  s.u0 = st.u0;
+  s.v0 = st.v0;
+  s.snapshot_every = 0.0;
+  s.checkpoint_wall = 0.0;
+  return validated(std::move(s));
 }
 
 // One start, followed in chunks of 0.01 time: E, and x unwrapped across the
@@ -451,78 +456,39 @@ Json regimes_json(const RegimesResult& r) {
   const auto& o = r.options;
   Json j = Json::object();
   j["study"] = "regimes";
-  Json p = Json::object();
-  p["sin_theta"] = Json(o.sin_theta);
-  p["u0"] = Json(o.u0);
-  p["v0"] = Json(o.v0);
-  p["repeats"] = o.repeats;
-  p["alpha"] = o.alpha;
-  p["t_max"] = o.t_max;
-  p["window"] = o.window;
-  p["stop_below"] = o.stop_below;
-  p["stop_confirm"] = o.stop_confirm;
-  p["accelerated_above"] = o.accelerated_above;
-  p["sample_every"] = o.sample_every;
-  p["trend_alpha"] = o.trend_alpha;
-  p["same_velocity_tolerance"] = o.same_velocity_tolerance;
-  p["n_s"] = o.n_s;
-  p["seed"] = static_cast<std::int64_t>(o.study.seed);
+  Json p = Json::object({{"sin_theta", Json(o.sin_theta)}, {"u0", Json(o.u0)}, {"v0", Json(o.v0)},
+                         {"repeats", o.repeats}, {"alpha", o.alpha}, {"t_max", o.t_max}, {"window", o.window},
+                         {"stop_below", o.stop_below}, {"stop_confirm", o.stop_confirm},
+                         {"accelerated_above", o.accelerated_above}, {"sample_every", o.sample_every},
+                         {"trend_alpha", o.trend_alpha}, {"same_velocity_tolerance", o.same_velocity_tolerance},
+                         {"n_s", o.n_s}, {"seed", static_cast<std::int64_t>(o.study.seed)}});
   j["parameters"] = p;
   Json pts = Json::array();
   for (const auto& q : r.points) {
-    Json x = Json::object();
-    x["sin_theta"] = q.sin_theta;
-    x["runs"] = q.runs;
-    x["stopped"] = q.stopped;
-    x["steady"] = q.steady;
-    x["accelerated"] = q.accelerated;
-    x["failed"] = q.failed;
-    x["undecided"] = q.undecided;
-    x["threshold_steady"] = q.threshold_steady;
-    x["threshold_accelerated"] = q.threshold_accelerated;
-    x["disagree"] = q.disagree;
-    x["mean_u_steady"] = q.mean_u;
-    x["sd_u_steady"] = q.sd_u;
-    x["regime"] = q.label;
+    Json x = Json::object({{"sin_theta", q.sin_theta}, {"runs", q.runs}, {"stopped", q.stopped}, {"steady", q.steady},
+                           {"accelerated", q.accelerated}, {"failed", q.failed}, {"undecided", q.undecided},
+                           {"threshold_steady", q.threshold_steady},
+                           {"threshold_accelerated", q.threshold_accelerated}, {"disagree", q.disagree},
+                           {"mean_u_steady", q.mean_u}, {"sd_u_steady", q.sd_u}, {"regime", q.label}});
     pts.push(std::move(x));
   }
   j["points"] = pts;
   const auto& b = r.boundaries;
-  Json bj = Json::object();
-  bj["B_low"] = b.B_low;
-  bj["B_high"] = b.B_high;
-  bj["below_B"] = b.below_B;
-  bj["A_B"] = b.A_B;
-  bj["isolated_steady"] = Json(b.isolated_steady);
-  bj["first_moving"] = b.first_moving;
-  bj["first_accelerated"] = b.first_accelerated;
-  bj["last_steady"] = b.last_steady;
-  bj["C_from"] = b.C_from;
-  bj["band_depends_on_start"] = b.band_depends_on_start;
-  bj["max_spread_B"] = b.max_spread_B;
-  bj["u0"] = Json(b.u0);
-  bj["stopped_in_B"] = Json(b.stopped_in_B);
-  bj["stopped_in_C"] = Json(b.stopped_in_C);
+  Json bj = Json::object({{"B_low", b.B_low}, {"B_high", b.B_high}, {"below_B", b.below_B}, {"A_B", b.A_B},
+                          {"isolated_steady", Json(b.isolated_steady)}, {"first_moving", b.first_moving},
+                          {"first_accelerated", b.first_accelerated}, {"last_steady", b.last_steady},
+                          {"C_from", b.C_from}, {"band_depends_on_start", b.band_depends_on_start},
+                          {"max_spread_B", b.max_spread_B}, {"u0", Json(b.u0)},
+                          {"stopped_in_B", Json(b.stopped_in_B)}, {"stopped_in_C", Json(b.stopped_in_C)}});
   j["boundaries"] = bj;
   Json runs = Json::array();
   for (const auto& x : r.runs) {
-    Json y = Json::object();
-    y["sin_theta"] = x.sin_theta;
-    y["u0"] = x.u0;
-    y["v0"] = x.v0;
-    y["repeat"] = x.repeat;
-    y["outcome"] = to_string(x.outcome);
-    y["t_end"] = x.t_end;
-    y["mean_u"] = x.mean_u;
-    y["mean_u_first_half"] = x.mean_u_first;
-    y["mean_u_second_half"] = x.mean_u_second;
-    y["mean_E"] = x.mean_E;
-    y["max_E"] = x.max_E;
-    y["threshold_outcome"] = to_string(x.threshold_outcome);
-    y["growth"] = x.growth;
-    y["E_slope"] = x.E_slope;
-    y["E_slope_error"] = x.E_slope_error;
-    y["E_trend_p"] = x.E_trend_p;
+    Json y = Json::object({{"sin_theta", x.sin_theta}, {"u0", x.u0}, {"v0", x.v0}, {"repeat", x.repeat},
+                           {"outcome", to_string(x.outcome)}, {"t_end", x.t_end}, {"mean_u", x.mean_u},
+                           {"mean_u_first_half", x.mean_u_first}, {"mean_u_second_half", x.mean_u_second},
+                           {"mean_E", x.mean_E}, {"max_E", x.max_E},
+                           {"threshold_outcome", to_string(x.threshold_outcome)}, {"growth", x.growth},
+                           {"E_slope", x.E_slope}, {"E_slope_error", x.E_slope_error}, {"E_trend_p", x.E_trend_p}});
     runs.push(std::move(y));
   }
   j["runs"] = runs;

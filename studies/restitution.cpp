@@ -18,26 +18,39 @@ struct Collision {
   double e_n, contact_time;
 };
 
-std::string s(double x) { return sim::format_number(x); }
-
 // The scenes: the user's --set first, then what makes the collision (these win).
 sim::Scene free_pair_scene(const RestitutionOptions& o, double speed, double dt, double gap) {
-  std::vector<std::string> sets = o.study.sets;
-  for (const std::string& x : std::initializer_list<std::string>{"scene.n=2", "effects.gravity=off", "effects.base=off", "effects.friction=off", "initial.layout=list",
-        "initial.x=5," + s(6.0 + gap), "initial.y=5,5", "initial.u=" + s(0.5 * speed) + "," + s(-0.5 * speed),
-        "initial.v=0,0", "output.track=1,2", "output.snapshot_every=0", "scene.dt=" + s(dt)})
-    sets.push_back(x);
-  return sim::parse_scene_text("", "the restitution study (free pair)", sets);
+  sim::Scene s = user_scene(o.study);
+  s.n_given = 2;
+  s.effects.gravity = false;
+  s.effects.base = false;
+  s.effects.friction = false;
+  s.layout = sim::Layout::list;
+  s.list_x = {5.0, 6.0 + gap};
+  s.list_y = {5.0, 5.0};
+  s.list_u = {0.5 * speed, -0.5 * speed};
+  s.list_v = {0.0, 0.0};
+  s.track = {1, 2};
+  s.snapshot_every = 0.0;
+  s.dt = dt;
+  return validated(std::move(s));
 }
 
 sim::Scene glued_scene(const RestitutionOptions& o, double speed, double dt, double gap) {
-  std::vector<std::string> sets = o.study.sets;
-  const double x5 = 5.0 * (1.0 + 2.0 * 0.001);
-  for (const std::string& x : std::initializer_list<std::string>{"scene.n=1", "scene.n_s=20", "effects.gravity=off", "effects.friction=off", "model.epsilon=0.001",
-        "initial.layout=list", "initial.x=" + s(x5), "initial.y=" + s(1.0 + gap), "initial.u=0",
-        "initial.v=" + s(-speed), "output.snapshot_every=0", "scene.dt=" + s(dt)})
-    sets.push_back(x);
-  return sim::parse_scene_text("", "the restitution study (disk on glued disk)", sets);
+  sim::Scene s = user_scene(o.study);
+  s.n_given = 1;
+  s.n_s = 20;
+  s.effects.gravity = false;
+  s.effects.friction = false;
+  s.epsilon = 0.001;
+  s.layout = sim::Layout::list;
+  s.list_x = {5.0 * (1.0 + 2.0 * 0.001)};
+  s.list_y = {1.0 + gap};
+  s.list_u = {0.0};
+  s.list_v = {-speed};
+  s.snapshot_every = 0.0;
+  s.dt = dt;
+  return validated(std::move(s));
 }
 
 // One collision: steps until the contact has begun and ended; e_n from the
@@ -202,29 +215,17 @@ std::string restitution_table(const RestitutionResult& r) {
 Json restitution_json(const RestitutionResult& r) {
   Json j = Json::object();
   j["study"] = "restitution";
-  Json p = Json::object();
-  p["speeds"] = Json(r.options.speeds);
-  p["dt"] = Json(r.options.dts);
-  p["phases"] = r.options.phases;
-  p["tolerance_at_dt_1e-4"] = r.options.tolerance_at_1e4;
-  p["contact_time_tolerance"] = r.options.contact_time_tolerance;
+  Json p = Json::object({{"speeds", Json(r.options.speeds)}, {"dt", Json(r.options.dts)},
+                         {"phases", r.options.phases}, {"tolerance_at_dt_1e-4", r.options.tolerance_at_1e4},
+                         {"contact_time_tolerance", r.options.contact_time_tolerance}});
   j["parameters"] = p;
   Json rows = Json::array();
   for (const auto& row : r.rows) {
-    Json o = Json::object();
-    o["configuration"] = row.configuration;
-    o["m_eff"] = row.m_eff;
-    o["speed"] = row.speed;
-    o["dt"] = row.dt;
-    o["e_n"] = row.e_n;
-    o["e_n_min"] = row.e_n_min;
-    o["e_n_max"] = row.e_n_max;
-    o["e_n_analytic"] = row.e_n_analytic;
-    o["e_n_relative_error"] = row.e_n_error;
-    o["contact_time"] = row.contact_time;
-    o["contact_time_analytic"] = row.contact_time_analytic;
-    o["contact_time_relative_error"] = row.contact_time_error;
-    o["within_tolerance"] = row.within;
+    Json o = Json::object({{"configuration", row.configuration}, {"m_eff", row.m_eff}, {"speed", row.speed},
+                           {"dt", row.dt}, {"e_n", row.e_n}, {"e_n_min", row.e_n_min}, {"e_n_max", row.e_n_max},
+                           {"e_n_analytic", row.e_n_analytic}, {"e_n_relative_error", row.e_n_error},
+                           {"contact_time", row.contact_time}, {"contact_time_analytic", row.contact_time_analytic},
+                           {"contact_time_relative_error", row.contact_time_error}, {"within_tolerance", row.within}});
     rows.push(std::move(o));
   }
   j["rows"] = rows;

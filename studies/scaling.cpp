@@ -38,15 +38,20 @@ std::string task_id(const Spec& s) {
 }
 
 sim::Scene run_scene(const ScalingOptions& o, const Spec& sp, std::uint64_t seed) {
-  std::vector<std::string> sets = o.study.sets;
-  const auto f = [](double x) { return sim::format_number(x); };
-  for (const std::string& x : std::initializer_list<std::string>{fmt("scene.n_s=%d", sp.n_s), "scene.rho=" + f(sp.rho), "scene.sin_theta=" + f(o.sin_theta),
-        "scene.alpha=" + f(o.alpha), fmt("scene.seed=%llu", static_cast<unsigned long long>(seed)), "scene.t_end=" + f(o.t_end),
-        std::string("initial.layout=paper"), std::string("output.energy_every=1"),
-        "output.snapshot_every=" + f(o.snapshot_every), std::string("output.track=1"),
-        std::string("output.checkpoint_wall=0"), std::string("output.flux_x=")})
-    sets.push_back(x);
-  return sim::parse_scene_text("", "the scaling study", sets);
+  sim::Scene s = user_scene(o.study);
+  s.n_s = sp.n_s;
+  s.rho_given = sp.rho;
+  s.sin_theta = o.sin_theta;
+  s.alpha = o.alpha;
+  s.seed = seed;
+  s.t_end = o.t_end;
+  s.layout = sim::Layout::paper;
+  s.energy_every = 1.0;
+  s.snapshot_every = o.snapshot_every;
+  s.track = {1};
+  s.checkpoint_wall = 0.0;
+  s.flux_x.reset();
+  return validated(std::move(s));
 }
 
 }  // namespace
@@ -424,72 +429,32 @@ Json scaling_json(const ScalingResult& r) {
   const auto& o = r.options;
   Json j = Json::object();
   j["study"] = "scaling-study";
-  Json p = Json::object();
-  p["L"] = Json(o.L);
-  p["rho"] = Json(o.rho);
-  p["seeds"] = o.seeds;
-  p["t_end"] = o.t_end;
-  p["sin_theta"] = o.sin_theta;
-  p["alpha"] = o.alpha;
-  p["transient"] = o.transient;
-  p["snapshot_every"] = o.snapshot_every;
-  p["dt_flux"] = o.dt_flux;
-  p["seed"] = static_cast<std::int64_t>(o.study.seed);
+  Json p = Json::object({{"L", Json(o.L)}, {"rho", Json(o.rho)}, {"seeds", o.seeds}, {"t_end", o.t_end},
+                         {"sin_theta", o.sin_theta}, {"alpha", o.alpha}, {"transient", o.transient},
+                         {"snapshot_every", o.snapshot_every}, {"dt_flux", o.dt_flux},
+                         {"seed", static_cast<std::int64_t>(o.study.seed)}});
   j["parameters"] = p;
   Json runs = Json::array();
   for (const auto& x : r.runs) {
-    Json y = Json::object();
-    y["L"] = x.L;
-    y["rho"] = x.rho;
-    y["seed_index"] = x.seed_index;
-    y["n"] = x.n;
-    y["end"] = x.end;
-    y["t_end"] = x.t_end;
-    y["clustered"] = x.clustered;
-    y["class"] = x.class_verdict;
-    y["periodic"] = x.periodic;
-    y["geometric"] = x.geometric;
-    y["clustered_early"] = x.clustered_early;
-    y["reference_end"] = x.reference_end;
-    y["p_red"] = x.p_red;
-    y["period"] = x.period;
-    y["v_c"] = x.v_c;
-    y["onset_censored"] = x.onset_censored;
-    y["t_onset"] = x.t_onset;
-    y["lifetime"] = x.lifetime;
-    y["lifetime_observed"] = x.lifetime_observed;
-    y["snapshots"] = x.snapshots;
-    y["found"] = x.found;
-    y["l"] = x.l;
-    y["l_error"] = x.l_error;
-    y["core_l"] = x.core_l;
-    y["h"] = x.h;
-    y["h_error"] = x.h_error;
-    y["E_before"] = x.E_before;
-    y["E_after"] = x.E_after;
+    Json y = Json::object({{"L", x.L}, {"rho", x.rho}, {"seed_index", x.seed_index}, {"n", x.n}, {"end", x.end},
+                           {"t_end", x.t_end}, {"clustered", x.clustered}, {"class", x.class_verdict},
+                           {"periodic", x.periodic}, {"geometric", x.geometric},
+                           {"clustered_early", x.clustered_early}, {"reference_end", x.reference_end},
+                           {"p_red", x.p_red}, {"period", x.period}, {"v_c", x.v_c},
+                           {"onset_censored", x.onset_censored}, {"t_onset", x.t_onset}, {"lifetime", x.lifetime},
+                           {"lifetime_observed", x.lifetime_observed}, {"snapshots", x.snapshots}, {"found", x.found},
+                           {"l", x.l}, {"l_error", x.l_error}, {"core_l", x.core_l}, {"h", x.h},
+                           {"h_error", x.h_error}, {"E_before", x.E_before}, {"E_after", x.E_after}});
     runs.push(std::move(y));
   }
   j["runs"] = runs;
   Json pts = Json::array();
   for (const auto& q : r.points) {
-    Json y = Json::object();
-    y["L"] = q.L;
-    y["rho"] = q.rho;
-    y["n"] = q.n;
-    y["runs"] = q.runs;
-    y["clustered"] = q.clustered;
-    y["onsets"] = q.onsets;
-    y["clustered_early"] = q.early;
-    y["verdict"] = q.verdict;
-    y["l"] = q.l;
-    y["l_error"] = q.l_error;
-    y["h"] = q.h;
-    y["h_error"] = q.h_error;
-    Json km = Json::object();
-    km["time"] = Json(q.survival.time);
-    km["survival"] = Json(q.survival.survival);
-    km["lower"] = Json(q.survival.lower);
-    km["upper"] = Json(q.survival.upper);
+    Json y = Json::object({{"L", q.L}, {"rho", q.rho}, {"n", q.n}, {"runs", q.runs}, {"clustered", q.clustered},
+                           {"onsets", q.onsets}, {"clustered_early", q.early}, {"verdict", q.verdict}, {"l", q.l},
+                           {"l_error", q.l_error}, {"h", q.h}, {"h_error", q.h_error}});
+    Json km = Json::object({{"time", Json(q.survival.time)}, {"survival", Json(q.survival.survival)},
+                            {"lower", Json(q.survival.lower)}, {"upper", Json(q.survival.upper)}});
     y["survival"] = km;
     y["median_lifetime"] = q.median.median;
     y["median_lower"] = q.median.lower;
@@ -502,10 +467,7 @@ Json scaling_json(const ScalingResult& r) {
   j["points"] = pts;
   Json fits = Json::array();
   for (const auto& f : r.fits) {
-    Json y = Json::object();
-    y["rho"] = f.rho;
-    y["sizes"] = f.sizes;
-    y["fitted"] = f.fitted;
+    Json y = Json::object({{"rho", f.rho}, {"sizes", f.sizes}, {"fitted", f.fitted}});
     if (f.fitted) {
       y["beta"] = f.length.exponent;
       y["beta_lower"] = f.length.exponent_lower;
