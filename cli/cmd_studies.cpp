@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
@@ -63,6 +64,21 @@ studies::StudyOptions study_options(const Common& c, const po::variables_map& vm
   return s;
 }
 
+const char* kLists = "\nLists: comma-separated values, ranges start:end:step (end included), or both: 0.1,0.2:0.3:0.05\n";
+
+// The command line, with the common options into `study`; nullopt after
+// printing the help.
+std::optional<po::variables_map> parse_study(const std::vector<std::string>& args, const po::options_description& opts,
+                                             const Common& c, studies::StudyOptions& study) {
+  po::variables_map vm = parse_command_line(args, opts);
+  if (vm.count("help")) {
+    std::cout << opts << kLists;
+    return std::nullopt;
+  }
+  study = study_options(c, vm);
+  return vm;
+}
+
 // Table on stdout, JSON where asked, figures, and the cost on stderr.
 template <class R>
 int finish(const std::string& study, const Common& c, const po::variables_map& vm, const R& result,
@@ -96,8 +112,6 @@ std::vector<double> values(const po::variables_map& vm, const char* key, const s
   return studies::parse_values(vm[key].as<std::string>(), std::string("--") + key);
 }
 
-const char* kLists = "\nLists: comma-separated values, ranges start:end:step (end included), or both: 0.1,0.2:0.3:0.05\n";
-
 }  // namespace
 
 int cmd_restitution(const std::vector<std::string>& args) {
@@ -112,13 +126,10 @@ int cmd_restitution(const std::vector<std::string>& args) {
   opts.add_options()("speeds", po::value<std::string>(), "impact speeds (default 0.5,1,2,4)")(
       "dt", po::value<std::string>(), "time steps (default 1e-4,1e-5)")("phases", po::value(&phases),
                                                                         "touch phases averaged over (default 8)");
-  const po::variables_map vm = parse_command_line(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << kLists;
-    return 0;
-  }
   studies::RestitutionOptions o;
-  o.study = study_options(c, vm);
+  const auto parsed = parse_study(args, opts, c, o.study);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   o.speeds = values(vm, "speeds", o.speeds);
   o.dts = values(vm, "dt", o.dts);
   o.phases = phases;
@@ -149,12 +160,9 @@ int cmd_regimes(const std::vector<std::string>& args) {
       "trend-alpha", po::value(&o.trend_alpha), "level of the growth test of E over the final window (default 0.01)")(
       "same-velocity", po::value(&o.same_velocity_tolerance), "steady starts agree when sd/mean <= this (default 0.1)")(
       "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)");
-  const po::variables_map vm = parse_command_line(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << kLists;
-    return 0;
-  }
-  o.study = study_options(c, vm);
+  const auto parsed = parse_study(args, opts, c, o.study);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   o.sin_theta = values(vm, "sin-theta", studies::default_regimes_grid());
   o.u0 = values(vm, "u0", o.u0);
   o.v0 = values(vm, "v0", o.v0);
@@ -181,11 +189,9 @@ int cmd_phase_diagram(const std::vector<std::string>& args) {
       "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)")("alpha", po::value(&o.alpha), "drop height spread: y(0) = 1.002 + alpha xi (default 3)")(
       "quick", "a small grid that finishes in about five minutes on two cores: sin theta 0.3,0.4,0.45,0.5 x rho "
                "0.5,0.65,1; 3 trials; t_max 5000 (other options still override)");
-  const po::variables_map vm = parse_command_line(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << kLists;
-    return 0;
-  }
+  const auto parsed = parse_study(args, opts, c, o.study);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (vm.count("quick")) {
     const studies::PhaseDiagramOptions q = studies::quick_phase_diagram();
     if (!vm.count("trials")) o.trials = q.trials;
@@ -193,7 +199,6 @@ int cmd_phase_diagram(const std::vector<std::string>& args) {
     o.sin_theta = q.sin_theta;
     o.rho = q.rho;
   }
-  o.study = study_options(c, vm);
   o.sin_theta = values(vm, "sin-theta", o.sin_theta.empty() ? studies::default_phase_sin_theta() : o.sin_theta);
   o.rho = values(vm, "rho", o.rho.empty() ? studies::default_phase_rho() : o.rho);
   const auto r = studies::run_phase_diagram(o);
@@ -219,11 +224,9 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
       "transient", po::value(&o.transient), "analysis starts at this time (default 300)")(
       "snapshot-every", po::value(&o.snapshot_every), "frames for the cluster geometry (default 10)")(
       "paper", "the paper-size setting (other options still override)");
-  const po::variables_map vm = parse_command_line(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << kLists;
-    return 0;
-  }
+  const auto parsed = parse_study(args, opts, c, o.study);
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (vm.count("paper")) {
     const studies::ScalingOptions p = studies::paper_scaling();
     o.L = p.L;
@@ -231,7 +234,6 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
     if (!vm.count("seeds")) o.seeds = p.seeds;
     if (!vm.count("t-end")) o.t_end = p.t_end;
   }
-  o.study = study_options(c, vm);
   o.L = values(vm, "L", o.L);
   o.rho = values(vm, "rho", o.rho);
   const auto r = studies::run_scaling(o);

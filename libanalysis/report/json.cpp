@@ -186,6 +186,26 @@ void array(JsonWriter& w, std::string_view name, const std::vector<T>& v) {
   w.end_array();
 }
 
+// Lifetimes of clusters (episodes or tracked): the sample, its Kaplan-Meier
+// curve and median; the median is null when the part is missing.
+void lifetimes(JsonWriter& w, std::string_view name, const Part& p, const std::vector<double>& times,
+               const std::vector<int>& observed, const KaplanMeier& km, const MedianLifetime& median) {
+  w.key(name).begin_object();
+  part(w, p);
+  array(w, "lifetimes", times);
+  array(w, "observed", observed);
+  w.key("kaplan_meier").begin_object();
+  array(w, "time", km.time);
+  array(w, "survival", km.survival);
+  array(w, "lower", km.lower);
+  array(w, "upper", km.upper);
+  w.end_object();
+  w.field("median", p.available ? median.median : nan);
+  w.field("median_lower", p.available ? median.lower : nan);
+  w.field("median_upper", p.available ? median.upper : nan);
+  w.end_object();
+}
+
 }  // namespace
 
 std::string report_json(std::span<const RunSummary> runs, const EnsembleSummary* e) {
@@ -221,34 +241,10 @@ std::string report_json(std::span<const RunSummary> runs, const EnsembleSummary*
     w.field("events", e->exponential.events).field("exposure", e->exponential.exposure);
     w.field("mean", e->available ? e->exponential.mean : nan).field("lower", e->available ? e->exponential.mean_lower : nan);
     w.field("upper", e->available ? e->exponential.mean_upper : nan).end_object();
-    w.key("cluster_lifetimes").begin_object();
-    part(w, e->cluster_life);
-    array(w, "lifetimes", e->cluster_times);
-    array(w, "observed", e->cluster_observed);
-    w.key("kaplan_meier").begin_object();
-    array(w, "time", e->cluster_survival.time);
-    array(w, "survival", e->cluster_survival.survival);
-    array(w, "lower", e->cluster_survival.lower);
-    array(w, "upper", e->cluster_survival.upper);
-    w.end_object();
-    w.field("median", e->cluster_life.available ? e->cluster_median.median : nan);
-    w.field("median_lower", e->cluster_life.available ? e->cluster_median.lower : nan);
-    w.field("median_upper", e->cluster_life.available ? e->cluster_median.upper : nan);
-    w.end_object();
-    w.key("tracked_cluster_lifetimes").begin_object();
-    part(w, e->tracked_life);
-    array(w, "lifetimes", e->tracked_times);
-    array(w, "observed", e->tracked_observed);
-    w.key("kaplan_meier").begin_object();
-    array(w, "time", e->tracked_survival.time);
-    array(w, "survival", e->tracked_survival.survival);
-    array(w, "lower", e->tracked_survival.lower);
-    array(w, "upper", e->tracked_survival.upper);
-    w.end_object();
-    w.field("median", e->tracked_life.available ? e->tracked_median.median : nan);
-    w.field("median_lower", e->tracked_life.available ? e->tracked_median.lower : nan);
-    w.field("median_upper", e->tracked_life.available ? e->tracked_median.upper : nan);
-    w.end_object();
+    lifetimes(w, "cluster_lifetimes", e->cluster_life, e->cluster_times, e->cluster_observed, e->cluster_survival,
+              e->cluster_median);
+    lifetimes(w, "tracked_cluster_lifetimes", e->tracked_life, e->tracked_times, e->tracked_observed,
+              e->tracked_survival, e->tracked_median);
     w.end_object();
   }
   w.end_object();
