@@ -11,6 +11,7 @@
 #include "libsim/integrate/integrator.hpp"
 #include "libsim/observe/energy.hpp"
 #include "libsim/run/run.hpp"
+#include "integrators.hpp"
 #include "scenes.hpp"
 
 using namespace granflow;
@@ -118,17 +119,8 @@ TEST_P(Conservation, ElasticEnergyDriftIsBounded) {
   RecordProperty("relative_energy_drift", std::to_string(worst));
 }
 
-namespace {
-// Every integrator of the registry: a new one is tested without a line here.
-std::vector<std::string> integrator_names() {
-  std::vector<std::string> out;
-  for (const auto& e : sim::integrators()) out.emplace_back(e.name);
-  return out;
-}
-std::string by_name(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
-}  // namespace
-
-INSTANTIATE_TEST_SUITE_P(Integrators, Conservation, ::testing::ValuesIn(integrator_names()), by_name);
+INSTANTIATE_TEST_SUITE_P(Integrators, Conservation, ::testing::ValuesIn(test::registry_integrators()),
+                         test::integrator_name);
 
 // Never trust a declared order: each integrator's global error on a smooth
 // problem (the oscillator x'' = -x - 2 g x', started from its exact
@@ -173,7 +165,8 @@ TEST_P(NominalOrder, GlobalErrorFallsAtTheDeclaredOrder) {
   EXPECT_NEAR(damped, GetParam() == "verlet" ? 1.0 : nominal, 0.25) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Integrators, NominalOrder, ::testing::ValuesIn(integrator_names()), by_name);
+INSTANTIATE_TEST_SUITE_P(Integrators, NominalOrder, ::testing::ValuesIn(test::registry_integrators()),
+                         test::integrator_name);
 
 class Groove : public ::testing::TestWithParam<double> {};
 

@@ -21,6 +21,7 @@
 #include "libsim/neighbor/pair_list.hpp"
 #include "libsim/observe/energy.hpp"
 #include "libsim/run/run.hpp"
+#include "integrators.hpp"
 #include "scenes.hpp"
 
 using namespace granflow;
@@ -528,7 +529,8 @@ TEST_P(AtTheBound, BoundedAtAndJustBelowRefusedJustAbove) {
   EXPECT_EQ(sim::check_dt(scene).verdict, sim::DtVerdict::unstable);
 }
 
-INSTANTIATE_TEST_SUITE_P(Integrators, AtTheBound, ::testing::Values("gear3", "gear6", "verlet"));
+INSTANTIATE_TEST_SUITE_P(Integrators, AtTheBound, ::testing::ValuesIn(test::registry_integrators()),
+                         test::integrator_name);
 
 TEST(HardCases, VerletBeyondItsCollisionBoundGainsEnergy) {
   // Why check_dt() takes the collision bound too: inside verlet's linear bound

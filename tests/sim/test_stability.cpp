@@ -18,6 +18,7 @@
 #include "libsim/integrate/gear6.hpp"
 #include "libsim/integrate/stability.hpp"
 #include "libsim/run/run.hpp"
+#include "integrators.hpp"
 #include "scenes.hpp"
 
 using namespace granflow;
@@ -212,7 +213,8 @@ TEST_P(EngineOscillation, TangentialSpringOfADiskOnAGluedDisk) {
   EXPECT_GT(disk_on_top(GetParam(), true, 1.01 * dt_max), 5e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Integrators, EngineOscillation, ::testing::Values("gear3", "gear6", "verlet"));
+INSTANTIATE_TEST_SUITE_P(Integrators, EngineOscillation, ::testing::ValuesIn(test::registry_integrators()),
+                         test::integrator_name);
 
 TEST(DtCheck, VerdictsAndExactMessages) {
   auto check = [](std::vector<std::string> sets) { return sim::check_dt(test::scene(std::move(sets))); };
