@@ -2,7 +2,7 @@
 # the runner (threads, resume after SIGKILL, MPI), the comparison with
 # datasets/reference. About a minute on two cores.
 add_executable(test_studies test_restitution.cpp test_regimes.cpp test_phase_diagram.cpp test_scaling.cpp
-  test_runner.cpp test_reference.cpp test_accuracy.cpp)
+  test_runner.cpp test_reference.cpp test_accuracy.cpp test_json_keys.cpp)
 target_link_libraries(test_studies PRIVATE granflow::studies GTest::gtest_main)
 if(GRANFLOW_MPI AND MPIEXEC_EXECUTABLE)
   set(STUDIES_MPIEXEC "${MPIEXEC_EXECUTABLE}")
