@@ -17,9 +17,28 @@ sim::Scene user_scene(const StudyOptions& o) {
   return s;
 }
 
+sim::Scene paper_scene(const StudyOptions& o, int n_s, double sin_theta, double alpha, std::uint64_t seed, double t_end) {
+  sim::Scene s = user_scene(o);
+  s.n_s = n_s;
+  s.sin_theta = sin_theta;
+  s.alpha = alpha;
+  s.seed = seed;
+  s.t_end = t_end;
+  s.layout = sim::Layout::paper;
+  s.checkpoint_wall = 0.0;
+  return s;
+}
+
 sim::Scene validated(sim::Scene s) {
   sim::validate(s);
   return s;
+}
+
+Json study_json(const char* name, Json parameters, std::initializer_list<std::pair<const char*, Json>> parts,
+                const std::vector<Comparison>& comparisons, const EnsembleOutcome& e) {
+  Json j = Json::object({{"study", name}, {"parameters", std::move(parameters)}});
+  j.add(parts);
+  return j.add({{"comparison", comparisons_json(comparisons)}, {"run", run_info_json(e)}});
 }
 
 Json run_info_json(const EnsembleOutcome& e) {

@@ -34,6 +34,22 @@ struct StudyOptions {
 // task's input, sim::scene_text).
 sim::Scene user_scene(const StudyOptions& o);
 sim::Scene validated(sim::Scene s);
+// user_scene with what regimes, phase diagram and scaling share: the paper's
+// layout on n_s base disks at sin_theta and alpha, the task's seed, to t_end,
+// and no wall-clock checkpoints (a task is run again, never resumed).
+sim::Scene paper_scene(const StudyOptions& o, int n_s, double sin_theta, double alpha, std::uint64_t seed, double t_end);
+
+// Every study's JSON: {"study": name, "parameters": ..., its parts in order,
+// "comparison": the comparison with the paper, "run": run_info_json}.
+Json study_json(const char* name, Json parameters, std::initializer_list<std::pair<const char*, Json>> parts,
+                const std::vector<Comparison>& comparisons, const EnsembleOutcome& e);
+// An array with one element per item, each(item).
+template <class T, class Each>
+Json json_array(const std::vector<T>& items, Each each) {
+  Json a = Json::array();
+  for (const T& item : items) a.push(each(item));
+  return a;
+}
 
 // The study's own description for JSON (no wall times: equal results give equal files).
 Json run_info_json(const EnsembleOutcome& e);

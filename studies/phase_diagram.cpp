@@ -36,20 +36,13 @@ std::string task_id(const Spec& s) {
 }
 
 sim::Scene point_scene(const PhaseDiagramOptions& o, const Spec& sp, std::uint64_t seed) {
-  sim::Scene s = user_scene(o.study);
-  s.n_s = o.n_s;
+  sim::Scene s = paper_scene(o.study, o.n_s, sp.sin_theta, o.alpha, seed, o.t_max);
   s.rho_given = sp.rho;
-  s.sin_theta = sp.sin_theta;
-  s.alpha = o.alpha;
-  s.seed = seed;
-  s.t_end = o.t_max;
-  s.layout = sim::Layout::paper;
   s.u0 = 0.0;
   s.v0 = 0.0;
   s.energy_every = 1.0;
   s.snapshot_every = 0.0;
   s.track.clear();
-  s.checkpoint_wall = 0.0;
   s.stop_mean_E_above = o.accelerated_above;
   s.stop_mean_E_below = o.static_below;
   s.stop_below_after = o.below_after;
@@ -318,37 +311,26 @@ std::string phase_diagram_table(const PhaseDiagramResult& r) {
 
 Json phase_diagram_json(const PhaseDiagramResult& r) {
   const auto& o = r.options;
-  Json j = Json::object();
-  j["study"] = "phase-diagram";
-  Json p = Json::object({{"sin_theta", Json(o.sin_theta)}, {"rho", Json(o.rho)}, {"trials", o.trials},
+  const Json p = Json::object({{"sin_theta", Json(o.sin_theta)}, {"rho", Json(o.rho)}, {"trials", o.trials},
                          {"t_max", o.t_max}, {"accelerated_above", o.accelerated_above},
                          {"static_below", o.static_below}, {"below_after", o.below_after}, {"n_s", o.n_s},
                          {"L", 1.002 * o.n_s}, {"alpha", o.alpha}, {"trend_alpha", o.trend_alpha},
                          {"seed", static_cast<std::int64_t>(o.study.seed)}});
-  j["parameters"] = p;
-  Json pts = Json::array();
-  for (const auto& q : r.points) {
-    Json x = Json::object({{"sin_theta", q.sin_theta}, {"rho", q.rho}, {"n", q.n}, {"runs", q.runs},
-                           {"accelerated", q.accelerated}, {"uniform", q.uniform}, {"static", q.static_},
-                           {"failed", q.failed}, {"class", q.cls}, {"mean_E_uniform", q.mean_E_uniform},
-                           {"trend_accelerated", q.trend_accelerated}, {"trend_uniform", q.trend_uniform},
-                           {"trend_undecided", q.trend_undecided}, {"trend_class", q.trend_cls},
-                           {"disagree", q.disagree}});
-    pts.push(std::move(x));
-  }
-  j["points"] = pts;
-  Json runs = Json::array();
-  for (const auto& x : r.runs) {
-    Json y = Json::object({{"sin_theta", x.sin_theta}, {"rho", x.rho}, {"trial", x.trial}, {"class", x.cls},
-                           {"t_end", x.t_end}, {"final_E", x.final_E}, {"max_E", x.max_E},
-                           {"mean_E_late", x.mean_E_late}, {"trend_class", x.trend_cls}, {"E_slope", x.E_slope},
-                           {"E_slope_error", x.E_slope_error}, {"E_trend_p", x.E_trend_p}});
-    runs.push(std::move(y));
-  }
-  j["runs"] = runs;
-  j["comparison"] = comparisons_json(r.comparisons);
-  j["run"] = run_info_json(r.ensemble);
-  return j;
+  const Json pts = json_array(r.points, [](const auto& q) {
+    return Json::object({{"sin_theta", q.sin_theta}, {"rho", q.rho}, {"n", q.n}, {"runs", q.runs},
+                         {"accelerated", q.accelerated}, {"uniform", q.uniform}, {"static", q.static_},
+                         {"failed", q.failed}, {"class", q.cls}, {"mean_E_uniform", q.mean_E_uniform},
+                         {"trend_accelerated", q.trend_accelerated}, {"trend_uniform", q.trend_uniform},
+                         {"trend_undecided", q.trend_undecided}, {"trend_class", q.trend_cls},
+                         {"disagree", q.disagree}});
+  });
+  const Json runs = json_array(r.runs, [](const auto& x) {
+    return Json::object({{"sin_theta", x.sin_theta}, {"rho", x.rho}, {"trial", x.trial}, {"class", x.cls},
+                         {"t_end", x.t_end}, {"final_E", x.final_E}, {"max_E", x.max_E},
+                         {"mean_E_late", x.mean_E_late}, {"trend_class", x.trend_cls}, {"E_slope", x.E_slope},
+                         {"E_slope_error", x.E_slope_error}, {"E_trend_p", x.E_trend_p}});
+  });
+  return study_json("phase-diagram", p, {{"points", pts}, {"runs", runs}}, r.comparisons, r.ensemble);
 }
 
 void phase_diagram_plots(const PhaseDiagramResult& r, const std::string& dir) {

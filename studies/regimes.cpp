@@ -45,18 +45,11 @@ std::string task_id(const Start& s) {
 }
 
 sim::Scene start_scene(const RegimesOptions& o, const Start& st, std::uint64_t seed) {
-  sim::Scene s = user_scene(o.study);
+  sim::Scene s = paper_scene(o.study, o.n_s, st.sin_theta, o.alpha, seed, o.t_max);
   s.n_given = 1;
-  s.n_s = o.n_s;
-  s.sin_theta = st.sin_theta;
-  s.alpha = o.alpha;
-  s.seed = seed;
-  s.t_end = o.t_max;
-  s.layout = sim::Layout::paper;
   s.u0 = st.u0;
   s.v0 = st.v0;
   s.snapshot_every = 0.0;
-  s.checkpoint_wall = 0.0;
   return validated(std::move(s));
 }
 
@@ -454,25 +447,19 @@ std::string regimes_table(const RegimesResult& r) {
 
 Json regimes_json(const RegimesResult& r) {
   const auto& o = r.options;
-  Json j = Json::object();
-  j["study"] = "regimes";
-  Json p = Json::object({{"sin_theta", Json(o.sin_theta)}, {"u0", Json(o.u0)}, {"v0", Json(o.v0)},
+  const Json p = Json::object({{"sin_theta", Json(o.sin_theta)}, {"u0", Json(o.u0)}, {"v0", Json(o.v0)},
                          {"repeats", o.repeats}, {"alpha", o.alpha}, {"t_max", o.t_max}, {"window", o.window},
                          {"stop_below", o.stop_below}, {"stop_confirm", o.stop_confirm},
                          {"accelerated_above", o.accelerated_above}, {"sample_every", o.sample_every},
                          {"trend_alpha", o.trend_alpha}, {"same_velocity_tolerance", o.same_velocity_tolerance},
                          {"n_s", o.n_s}, {"seed", static_cast<std::int64_t>(o.study.seed)}});
-  j["parameters"] = p;
-  Json pts = Json::array();
-  for (const auto& q : r.points) {
-    Json x = Json::object({{"sin_theta", q.sin_theta}, {"runs", q.runs}, {"stopped", q.stopped}, {"steady", q.steady},
-                           {"accelerated", q.accelerated}, {"failed", q.failed}, {"undecided", q.undecided},
-                           {"threshold_steady", q.threshold_steady},
-                           {"threshold_accelerated", q.threshold_accelerated}, {"disagree", q.disagree},
-                           {"mean_u_steady", q.mean_u}, {"sd_u_steady", q.sd_u}, {"regime", q.label}});
-    pts.push(std::move(x));
-  }
-  j["points"] = pts;
+  const Json pts = json_array(r.points, [](const auto& q) {
+    return Json::object({{"sin_theta", q.sin_theta}, {"runs", q.runs}, {"stopped", q.stopped}, {"steady", q.steady},
+                         {"accelerated", q.accelerated}, {"failed", q.failed}, {"undecided", q.undecided},
+                         {"threshold_steady", q.threshold_steady},
+                         {"threshold_accelerated", q.threshold_accelerated}, {"disagree", q.disagree},
+                         {"mean_u_steady", q.mean_u}, {"sd_u_steady", q.sd_u}, {"regime", q.label}});
+  });
   const auto& b = r.boundaries;
   Json bj = Json::object({{"B_low", b.B_low}, {"B_high", b.B_high}, {"below_B", b.below_B}, {"A_B", b.A_B},
                           {"isolated_steady", Json(b.isolated_steady)}, {"first_moving", b.first_moving},
@@ -480,21 +467,15 @@ Json regimes_json(const RegimesResult& r) {
                           {"C_from", b.C_from}, {"band_depends_on_start", b.band_depends_on_start},
                           {"max_spread_B", b.max_spread_B}, {"u0", Json(b.u0)},
                           {"stopped_in_B", Json(b.stopped_in_B)}, {"stopped_in_C", Json(b.stopped_in_C)}});
-  j["boundaries"] = bj;
-  Json runs = Json::array();
-  for (const auto& x : r.runs) {
-    Json y = Json::object({{"sin_theta", x.sin_theta}, {"u0", x.u0}, {"v0", x.v0}, {"repeat", x.repeat},
-                           {"outcome", to_string(x.outcome)}, {"t_end", x.t_end}, {"mean_u", x.mean_u},
-                           {"mean_u_first_half", x.mean_u_first}, {"mean_u_second_half", x.mean_u_second},
-                           {"mean_E", x.mean_E}, {"max_E", x.max_E},
-                           {"threshold_outcome", to_string(x.threshold_outcome)}, {"growth", x.growth},
-                           {"E_slope", x.E_slope}, {"E_slope_error", x.E_slope_error}, {"E_trend_p", x.E_trend_p}});
-    runs.push(std::move(y));
-  }
-  j["runs"] = runs;
-  j["comparison"] = comparisons_json(r.comparisons);
-  j["run"] = run_info_json(r.ensemble);
-  return j;
+  const Json runs = json_array(r.runs, [](const auto& x) {
+    return Json::object({{"sin_theta", x.sin_theta}, {"u0", x.u0}, {"v0", x.v0}, {"repeat", x.repeat},
+                         {"outcome", to_string(x.outcome)}, {"t_end", x.t_end}, {"mean_u", x.mean_u},
+                         {"mean_u_first_half", x.mean_u_first}, {"mean_u_second_half", x.mean_u_second},
+                         {"mean_E", x.mean_E}, {"max_E", x.max_E},
+                         {"threshold_outcome", to_string(x.threshold_outcome)}, {"growth", x.growth},
+                         {"E_slope", x.E_slope}, {"E_slope_error", x.E_slope_error}, {"E_trend_p", x.E_trend_p}});
+  });
+  return study_json("regimes", p, {{"points", pts}, {"boundaries", bj}, {"runs", runs}}, r.comparisons, r.ensemble);
 }
 
 void regimes_plots(const RegimesResult& r, const std::string& dir) {

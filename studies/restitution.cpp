@@ -213,25 +213,17 @@ std::string restitution_table(const RestitutionResult& r) {
 }
 
 Json restitution_json(const RestitutionResult& r) {
-  Json j = Json::object();
-  j["study"] = "restitution";
-  Json p = Json::object({{"speeds", Json(r.options.speeds)}, {"dt", Json(r.options.dts)},
+  const Json p = Json::object({{"speeds", Json(r.options.speeds)}, {"dt", Json(r.options.dts)},
                          {"phases", r.options.phases}, {"tolerance_at_dt_1e-4", r.options.tolerance_at_1e4},
                          {"contact_time_tolerance", r.options.contact_time_tolerance}});
-  j["parameters"] = p;
-  Json rows = Json::array();
-  for (const auto& row : r.rows) {
-    Json o = Json::object({{"configuration", row.configuration}, {"m_eff", row.m_eff}, {"speed", row.speed},
-                           {"dt", row.dt}, {"e_n", row.e_n}, {"e_n_min", row.e_n_min}, {"e_n_max", row.e_n_max},
-                           {"e_n_analytic", row.e_n_analytic}, {"e_n_relative_error", row.e_n_error},
-                           {"contact_time", row.contact_time}, {"contact_time_analytic", row.contact_time_analytic},
-                           {"contact_time_relative_error", row.contact_time_error}, {"within_tolerance", row.within}});
-    rows.push(std::move(o));
-  }
-  j["rows"] = rows;
-  j["comparison"] = comparisons_json(r.comparisons);
-  j["run"] = run_info_json(r.ensemble);
-  return j;
+  const Json rows = json_array(r.rows, [](const auto& row) {
+    return Json::object({{"configuration", row.configuration}, {"m_eff", row.m_eff}, {"speed", row.speed},
+                         {"dt", row.dt}, {"e_n", row.e_n}, {"e_n_min", row.e_n_min}, {"e_n_max", row.e_n_max},
+                         {"e_n_analytic", row.e_n_analytic}, {"e_n_relative_error", row.e_n_error},
+                         {"contact_time", row.contact_time}, {"contact_time_analytic", row.contact_time_analytic},
+                         {"contact_time_relative_error", row.contact_time_error}, {"within_tolerance", row.within}});
+  });
+  return study_json("restitution", p, {{"rows", rows}}, r.comparisons, r.ensemble);
 }
 
 void restitution_plots(const RestitutionResult& r, const std::string& dir) {

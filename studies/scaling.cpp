@@ -38,18 +38,11 @@ std::string task_id(const Spec& s) {
 }
 
 sim::Scene run_scene(const ScalingOptions& o, const Spec& sp, std::uint64_t seed) {
-  sim::Scene s = user_scene(o.study);
-  s.n_s = sp.n_s;
+  sim::Scene s = paper_scene(o.study, sp.n_s, o.sin_theta, o.alpha, seed, o.t_end);
   s.rho_given = sp.rho;
-  s.sin_theta = o.sin_theta;
-  s.alpha = o.alpha;
-  s.seed = seed;
-  s.t_end = o.t_end;
-  s.layout = sim::Layout::paper;
   s.energy_every = 1.0;
   s.snapshot_every = o.snapshot_every;
   s.track = {1};
-  s.checkpoint_wall = 0.0;
   s.flux_x.reset();
   return validated(std::move(s));
 }
@@ -427,27 +420,21 @@ std::string scaling_table(const ScalingResult& r) {
 
 Json scaling_json(const ScalingResult& r) {
   const auto& o = r.options;
-  Json j = Json::object();
-  j["study"] = "scaling-study";
-  Json p = Json::object({{"L", Json(o.L)}, {"rho", Json(o.rho)}, {"seeds", o.seeds}, {"t_end", o.t_end},
+  const Json p = Json::object({{"L", Json(o.L)}, {"rho", Json(o.rho)}, {"seeds", o.seeds}, {"t_end", o.t_end},
                          {"sin_theta", o.sin_theta}, {"alpha", o.alpha}, {"transient", o.transient},
                          {"snapshot_every", o.snapshot_every}, {"dt_flux", o.dt_flux},
                          {"seed", static_cast<std::int64_t>(o.study.seed)}});
-  j["parameters"] = p;
-  Json runs = Json::array();
-  for (const auto& x : r.runs) {
-    Json y = Json::object({{"L", x.L}, {"rho", x.rho}, {"seed_index", x.seed_index}, {"n", x.n}, {"end", x.end},
-                           {"t_end", x.t_end}, {"clustered", x.clustered}, {"class", x.class_verdict},
-                           {"periodic", x.periodic}, {"geometric", x.geometric},
-                           {"clustered_early", x.clustered_early}, {"reference_end", x.reference_end},
-                           {"p_red", x.p_red}, {"period", x.period}, {"v_c", x.v_c},
-                           {"onset_censored", x.onset_censored}, {"t_onset", x.t_onset}, {"lifetime", x.lifetime},
-                           {"lifetime_observed", x.lifetime_observed}, {"snapshots", x.snapshots}, {"found", x.found},
-                           {"l", x.l}, {"l_error", x.l_error}, {"core_l", x.core_l}, {"h", x.h},
-                           {"h_error", x.h_error}, {"E_before", x.E_before}, {"E_after", x.E_after}});
-    runs.push(std::move(y));
-  }
-  j["runs"] = runs;
+  const Json runs = json_array(r.runs, [](const auto& x) {
+    return Json::object({{"L", x.L}, {"rho", x.rho}, {"seed_index", x.seed_index}, {"n", x.n}, {"end", x.end},
+                         {"t_end", x.t_end}, {"clustered", x.clustered}, {"class", x.class_verdict},
+                         {"periodic", x.periodic}, {"geometric", x.geometric},
+                         {"clustered_early", x.clustered_early}, {"reference_end", x.reference_end},
+                         {"p_red", x.p_red}, {"period", x.period}, {"v_c", x.v_c},
+                         {"onset_censored", x.onset_censored}, {"t_onset", x.t_onset}, {"lifetime", x.lifetime},
+                         {"lifetime_observed", x.lifetime_observed}, {"snapshots", x.snapshots}, {"found", x.found},
+                         {"l", x.l}, {"l_error", x.l_error}, {"core_l", x.core_l}, {"h", x.h},
+                         {"h_error", x.h_error}, {"E_before", x.E_before}, {"E_after", x.E_after}});
+  });
   Json pts = Json::array();
   for (const auto& q : r.points) {
     Json y = Json::object({{"L", q.L}, {"rho", q.rho}, {"n", q.n}, {"runs", q.runs}, {"clustered", q.clustered},
@@ -455,40 +442,25 @@ Json scaling_json(const ScalingResult& r) {
                            {"l_error", q.l_error}, {"h", q.h}, {"h_error", q.h_error}});
     Json km = Json::object({{"time", Json(q.survival.time)}, {"survival", Json(q.survival.survival)},
                             {"lower", Json(q.survival.lower)}, {"upper", Json(q.survival.upper)}});
-    y["survival"] = km;
-    y["median_lifetime"] = q.median.median;
-    y["median_lower"] = q.median.lower;
-    y["median_upper"] = q.median.upper;
-    y["exponential_mean"] = q.exponential.mean;
-    y["exponential_lower"] = q.exponential.mean_lower;
-    y["exponential_upper"] = q.exponential.mean_upper;
+    y.add({{"survival", km}, {"median_lifetime", q.median.median}, {"median_lower", q.median.lower},
+           {"median_upper", q.median.upper}, {"exponential_mean", q.exponential.mean},
+           {"exponential_lower", q.exponential.mean_lower}, {"exponential_upper", q.exponential.mean_upper}});
     pts.push(std::move(y));
   }
-  j["points"] = pts;
   Json fits = Json::array();
   for (const auto& f : r.fits) {
     Json y = Json::object({{"rho", f.rho}, {"sizes", f.sizes}, {"fitted", f.fitted}});
     if (f.fitted) {
-      y["beta"] = f.length.exponent;
-      y["beta_lower"] = f.length.exponent_lower;
-      y["beta_upper"] = f.length.exponent_upper;
-      y["beta_prime"] = f.height.exponent;
-      y["beta_prime_lower"] = f.height.exponent_lower;
-      y["beta_prime_upper"] = f.height.exponent_upper;
-      y["beta_sum"] = f.sum.sum;
-      y["beta_sum_error"] = f.sum.error;
-      y["beta_sum_p"] = f.sum.p_value;
-      y["L_c_defined"] = f.L_c.defined;
-      y["L_c"] = f.L_c.L_c;
-      y["L_c_lower"] = f.L_c.lower;
-      y["L_c_upper"] = f.L_c.upper;
+      y.add({{"beta", f.length.exponent}, {"beta_lower", f.length.exponent_lower},
+             {"beta_upper", f.length.exponent_upper}, {"beta_prime", f.height.exponent},
+             {"beta_prime_lower", f.height.exponent_lower}, {"beta_prime_upper", f.height.exponent_upper},
+             {"beta_sum", f.sum.sum}, {"beta_sum_error", f.sum.error}, {"beta_sum_p", f.sum.p_value},
+             {"L_c_defined", f.L_c.defined}, {"L_c", f.L_c.L_c}, {"L_c_lower", f.L_c.lower},
+             {"L_c_upper", f.L_c.upper}});
     }
     fits.push(std::move(y));
   }
-  j["fits"] = fits;
-  j["comparison"] = comparisons_json(r.comparisons);
-  j["run"] = run_info_json(r.ensemble);
-  return j;
+  return study_json("scaling-study", p, {{"runs", runs}, {"points", pts}, {"fits", fits}}, r.comparisons, r.ensemble);
 }
 
 void scaling_plots(const ScalingResult& r, const std::string& dir) {

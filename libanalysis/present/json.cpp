@@ -127,8 +127,13 @@ Json::Json(const std::vector<std::string>& xs) : v_(Array{}) {
 
 Json Json::object(std::initializer_list<std::pair<const char*, Json>> members) {
   Json j = object();
-  for (const auto& [k, v] : members) j[k] = v;
+  j.add(members);
   return j;
+}
+
+Json& Json::add(std::initializer_list<std::pair<const char*, Json>> members) {
+  for (const auto& [k, v] : members) (*this)[k] = v;
+  return *this;
 }
 
 Json& Json::operator[](const std::string& key) {

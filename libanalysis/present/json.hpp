@@ -93,6 +93,8 @@ class Json {
 
   // Object: add (or replace) a member; returns it.
   Json& operator[](const std::string& key);
+  // Object: add (or replace) members in order; returns this object.
+  Json& add(std::initializer_list<std::pair<const char*, Json>> members);
   // Array: append.
   void push(Json value);
 
