@@ -94,10 +94,6 @@ double phase_averaged_e_n(const std::string& integrator, double dt, int phases, 
   return sum / phases;
 }
 
-struct SingleEnd {
-  double x, y, speed, E, travel;
-};
-
 // One disk released on the slope; x is followed unwrapped.
 SingleEnd single_disk(const AccuracyConfig& c, const std::string& integrator, double dt, const std::string& mode = "step") {
   Scene scene = base_scene(integrator, dt, mode);
@@ -397,12 +393,7 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
 
   if (c.single) {
     say("reference: one disk on the slope, " + c.ref_integrator + " at dt = " + text(c.dt_ref_single));
-    const SingleEnd ref = single_disk(c, c.ref_integrator, c.dt_ref_single);
-    r.ref_x = ref.x;
-    r.ref_y = ref.y;
-    r.ref_speed = ref.speed;
-    r.ref_E = ref.E;
-    r.ref_travel = ref.travel;
+    r.ref = single_disk(c, c.ref_integrator, c.dt_ref_single);
   }
   if (c.flow) {
     say("reference: uniform flow, " + std::to_string(c.seeds) + " seeds to t = " + text(c.t_flow) + ", " +
@@ -435,9 +426,9 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
       }
       if (c.single) {
         const SingleEnd e = single_disk(c, name, dt, mode);
-        p.error[kPosition] = std::hypot(e.x - r.ref_x, e.y - r.ref_y) / r.ref_travel;
-        p.error[kVelocity] = std::abs(e.speed - r.ref_speed) / r.ref_speed;
-        p.error[kEnergy] = std::abs(e.E - r.ref_E) / r.ref_E;
+        p.error[kPosition] = std::hypot(e.x - r.ref.x, e.y - r.ref.y) / r.ref.travel;
+        p.error[kVelocity] = std::abs(e.speed - r.ref.speed) / r.ref.speed;
+        p.error[kEnergy] = std::abs(e.E - r.ref.E) / r.ref.E;
       }
       if (c.flow) {
         p.flow = flow(c, name, dt, c.seeds, c.t_flow, mode);
@@ -493,7 +484,7 @@ std::string format_table(const AccuracyReport& r) {
       << g(r.en_base_analytic, 6) << "\n";
   if (c.single)
     o << "  position, velocity, energy: one disk, sin theta " << g(c.sin_theta_single) << ", t = " << g(c.t_single)
-      << ", vs " << c.ref_integrator << " at dt " << g(c.dt_ref_single) << " (travel " << g(r.ref_travel, 4)
+      << ", vs " << c.ref_integrator << " at dt " << g(c.dt_ref_single) << " (travel " << g(r.ref.travel, 4)
       << "; the reference's own error, from its observed order: " << g(r.ref_single_error, 2) << ")\n";
   if (c.flow)
     o << "  mean_E: time average of mean E over [" << g(c.t_warm) << ", " << g(c.t_flow) << "], " << c.seeds
@@ -564,8 +555,8 @@ Json to_json(const AccuracyReport& r) {
                               {"dt_ref_flow", c.dt_ref_flow}, {"tolerance", c.tolerance}});
   j["reference"] = Json::object(
       {{"en_pair", r.en_pair_analytic}, {"en_base", r.en_base_analytic},
-       {"single", Json::object({{"x", r.ref_x}, {"y", r.ref_y}, {"speed", r.ref_speed}, {"E", r.ref_E},
-                                {"travel", r.ref_travel}, {"estimated_error", r.ref_single_error}})},
+       {"single", Json::object({{"x", r.ref.x}, {"y", r.ref.y}, {"speed", r.ref.speed}, {"E", r.ref.E},
+                                {"travel", r.ref.travel}, {"estimated_error", r.ref_single_error}})},
        {"flow", Json::object({{"mean_E", r.ref_flow.mean_E}, {"se", r.ref_flow.se}, {"classes", r.ref_flow.classes()}})}});
   Json points = Json::array();
   for (const Point& p : r.points) {

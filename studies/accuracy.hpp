@@ -100,12 +100,18 @@ struct Order {
   int points = 0;
 };
 
+// Where one disk on the slope ends: x (unwrapped), y, speed, E and the
+// distance from its start.
+struct SingleEnd {
+  double x = 0.0, y = 0.0, speed = 0.0, E = 0.0, travel = 0.0;
+};
+
 struct AccuracyReport {
   AccuracyConfig config;
   double en_pair_analytic = 0.0, en_base_analytic = 0.0;
   // Single-disk reference and an estimate of its own error (from the observed
   // order of the reference integrator: err(dt_min) (dt_ref / dt_min)^p).
-  double ref_x = 0.0, ref_y = 0.0, ref_speed = 0.0, ref_E = 0.0, ref_travel = 0.0;
+  SingleEnd ref;
   double ref_single_error = 0.0;
   FlowResult ref_flow;
   std::vector<Point> points;

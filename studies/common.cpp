@@ -34,6 +34,13 @@ sim::Scene validated(sim::Scene s) {
   return s;
 }
 
+EnsembleOutcome run_study(const std::string& label, const StudyOptions& o, const std::vector<Task>& tasks,
+                          const std::function<Record(std::size_t)>& work) {
+  RunnerOptions runner = o.runner;
+  runner.label = label;
+  return run_ensemble(tasks, work, runner);
+}
+
 Json study_json(const char* name, Json parameters, std::initializer_list<std::pair<const char*, Json>> parts,
                 const std::vector<Comparison>& comparisons, const EnsembleOutcome& e) {
   Json j = Json::object({{"study", name}, {"parameters", std::move(parameters)}});

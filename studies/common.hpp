@@ -2,6 +2,7 @@
 // What every study shares: its seed, the runner's settings, the reference
 // file, and the helpers for tables and gnuplot figures.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ sim::Scene validated(sim::Scene s);
 // layout on n_s base disks at sin_theta and alpha, the task's seed, to t_end,
 // and no wall-clock checkpoints (a task is run again, never resumed).
 sim::Scene paper_scene(const StudyOptions& o, int n_s, double sin_theta, double alpha, std::uint64_t seed, double t_end);
+
+// run_ensemble on the study's runner settings, its progress and cost lines
+// labelled with the study's name.
+EnsembleOutcome run_study(const std::string& label, const StudyOptions& o, const std::vector<Task>& tasks,
+                          const std::function<Record(std::size_t)>& work);
 
 // Every study's JSON: {"study": name, "parameters": ..., its parts in order,
 // "comparison": the comparison with the paper, "run": run_info_json}.

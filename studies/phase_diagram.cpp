@@ -75,10 +75,7 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
       }
   PhaseDiagramResult res;
   res.options = o;
-  RunnerOptions ro = o.study.runner;
-  ro.label = "phase-diagram";
-  res.ensemble = run_ensemble(
-      tasks,
+  res.ensemble = run_study("phase-diagram", o.study, tasks,
       [&](std::size_t i) {
         const sim::Scene sc = point_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id));
         sim::Run run(sc);
@@ -133,8 +130,7 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
         r.set("E_slope_error", slope_error);
         r.set("E_trend_p", p);
         return r;
-      },
-      ro);
+      });
   if (!res.ensemble.root) return res;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const Record& rec = res.ensemble.results[i];

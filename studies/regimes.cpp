@@ -198,15 +198,11 @@ RegimesResult run_regimes(const RegimesOptions& in) {
         }
   RegimesResult res;
   res.options = o;
-  RunnerOptions ro = o.study.runner;
-  ro.label = "regimes";
-  res.ensemble = run_ensemble(
-      tasks,
+  res.ensemble = run_study("regimes", o.study, tasks,
       [&](std::size_t i) {
         const Start& st = starts[i];
         return single_particle(o, start_scene(o, st, task_seed(o.study.seed, tasks[i].id)));
-      },
-      ro);
+      });
   if (!res.ensemble.root) return res;
   for (std::size_t i = 0; i < starts.size(); ++i) {
     const Record& rec = res.ensemble.results[i];

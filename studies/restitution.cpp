@@ -101,10 +101,7 @@ RestitutionResult run_restitution(const RestitutionOptions& o) {
       }
   RestitutionResult res;
   res.options = o;
-  RunnerOptions ro = o.study.runner;
-  ro.label = "restitution";
-  res.ensemble = run_ensemble(
-      tasks,
+  res.ensemble = run_study("restitution", o.study, tasks,
       [&](std::size_t i) {
         const Spec& sp = specs[i];
         double e_sum = 0.0, t_sum = 0.0, e_min = INFINITY, e_max = -INFINITY;
@@ -123,8 +120,7 @@ RestitutionResult run_restitution(const RestitutionOptions& o) {
         r.set("e_n_max", e_max);
         r.set("contact_time", t_sum / o.phases);
         return r;
-      },
-      ro);
+      });
   if (!res.ensemble.root) return res;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const Spec& sp = specs[i];

@@ -153,11 +153,9 @@ ScalingResult run_scaling(const ScalingOptions& in) {
   }
   ScalingResult res;
   res.options = o;
-  RunnerOptions ro = o.study.runner;
-  ro.label = "scaling-study";
-  res.ensemble = run_ensemble(
-      tasks, [&](std::size_t i) { return scaling_task(o, run_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id))); },
-      ro);
+  res.ensemble = run_study("scaling-study", o.study, tasks, [&](std::size_t i) {
+    return scaling_task(o, run_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id)));
+  });
   if (!res.ensemble.root) return res;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const Record& rec = res.ensemble.results[i];
