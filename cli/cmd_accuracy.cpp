@@ -11,6 +11,7 @@
 #include "cli/options.hpp"
 #include "libsim/core/errors.hpp"
 #include "studies/accuracy.hpp"
+#include "studies/grid.hpp"
 
 namespace po = boost::program_options;
 
@@ -26,24 +27,6 @@ std::vector<std::string> split(const std::string& s) {
     if (comma > start) out.push_back(s.substr(start, comma - start));
     start = comma + 1;
   }
-  return out;
-}
-
-std::vector<double> reals(const std::string& s, const char* option) {
-  std::vector<double> out;
-  for (const auto& item : split(s)) {
-    std::size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(item, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used != item.size() || !std::isfinite(x) || x <= 0.0)
-      throw sim::InputError(std::string(option) + ": '" + item + "' is not a positive number");
-    out.push_back(x);
-  }
-  if (out.empty()) throw sim::InputError(std::string(option) + ": no values");
   return out;
 }
 
@@ -67,7 +50,7 @@ int cmd_accuracy(const std::vector<std::string>& args) {
       "at dt 1e-4")("integrators", po::value(&integrators), "comma-separated (default gear3,gear6,verlet)")(
       "free-flight", po::value(&free_flights),
       "comma-separated numerics.free_flight of the points: step, jump (default step)")(
-      "dt", po::value(&dts), "comma-separated time steps (default 1e-5,4e-5,1e-4,4e-4,1e-3,2e-3)")(
+      "dt", po::value(&dts), "time steps: a list as for the studies (default 1e-5,4e-5,1e-4,4e-4,1e-3,2e-3)")(
       "seeds", po::value(&seeds), "seeds of the flow measure (default 4; --full 8)")(
       "t-flow", po::value(&t_flow), "length of each flow run (default 100; --full 400)")("quiet,q", "no progress output");
   const po::variables_map vm = parse_command_line(args, opts);
@@ -77,7 +60,7 @@ int cmd_accuracy(const std::vector<std::string>& args) {
   }
   studies::accuracy::AccuracyConfig config = vm.count("full") ? studies::accuracy::full_config() : studies::accuracy::default_config();
   if (!integrators.empty()) config.integrators = split(integrators);
-  if (!dts.empty()) config.dts = reals(dts, "--dt");
+  if (!dts.empty()) config.dts = studies::parse_values(dts, "--dt");  // a dt <= 0 is refused by run_accuracy
   if (!free_flights.empty()) config.free_flights = split(free_flights);
   if (vm.count("seeds")) {
     if (seeds < 2) throw sim::InputError("--seeds: at least 2 (the noise floor needs a spread)");

@@ -66,16 +66,26 @@ studies::StudyOptions study_options(const Common& c, const po::variables_map& vm
 
 const char* kLists = "\nLists: comma-separated values, ranges start:end:step (end included), or both: 0.1,0.2:0.3:0.05\n";
 
+// What every study command holds: its MPI session (first, so that under
+// mpirun the ranks start before anything else), its options with the common
+// ones, and where their values go.
+struct StudyCommand {
+  studies::mpi::Session mpi_session;
+  po::options_description opts;
+  Common c;
+  explicit StudyCommand(const std::string& usage) : opts(usage) { add_common(opts, c); }
+};
+
 // The command line, with the common options into `study`; nullopt after
 // printing the help.
-std::optional<po::variables_map> parse_study(const std::vector<std::string>& args, const po::options_description& opts,
-                                             const Common& c, studies::StudyOptions& study) {
-  po::variables_map vm = parse_command_line(args, opts);
+std::optional<po::variables_map> parse_study(const std::vector<std::string>& args, const StudyCommand& cmd,
+                                             studies::StudyOptions& study) {
+  po::variables_map vm = parse_command_line(args, cmd.opts);
   if (vm.count("help")) {
-    std::cout << opts << kLists;
+    std::cout << cmd.opts << kLists;
     return std::nullopt;
   }
-  study = study_options(c, vm);
+  study = study_options(cmd.c, vm);
   return vm;
 }
 
@@ -115,38 +125,32 @@ std::vector<double> values(const po::variables_map& vm, const char* key, const s
 }  // namespace
 
 int cmd_restitution(const std::vector<std::string>& args) {
-  studies::mpi::Session mpi_session;
-  po::options_description opts(
+  StudyCommand cmd(
       "granflow restitution [options]\n\nOne collision at a time: a free pair head-on (m_eff = 1/2) and a disk dropped on a "
       "glued disk (m_eff = 1), e_n averaged over touch phases, against the analytic linear spring-dashpot and the "
       "paper's \"around 0.7\".\n\nOptions");
-  Common c;
-  add_common(opts, c);
   int phases = 8;
-  opts.add_options()("speeds", po::value<std::string>(), "impact speeds (default 0.5,1,2,4)")(
+  cmd.opts.add_options()("speeds", po::value<std::string>(), "impact speeds (default 0.5,1,2,4)")(
       "dt", po::value<std::string>(), "time steps (default 1e-4,1e-5)")("phases", po::value(&phases),
                                                                         "touch phases averaged over (default 8)");
   studies::RestitutionOptions o;
-  const auto parsed = parse_study(args, opts, c, o.study);
+  const auto parsed = parse_study(args, cmd, o.study);
   if (!parsed) return 0;
   const po::variables_map& vm = *parsed;
   o.speeds = values(vm, "speeds", o.speeds);
   o.dts = values(vm, "dt", o.dts);
   o.phases = phases;
   const auto r = studies::run_restitution(o);
-  return finish("restitution", c, vm, r, studies::restitution_table, studies::restitution_json, studies::restitution_plots);
+  return finish("restitution", cmd.c, vm, r, studies::restitution_table, studies::restitution_json, studies::restitution_plots);
 }
 
 int cmd_regimes(const std::vector<std::string>& args) {
-  studies::mpi::Session mpi_session;
   studies::RegimesOptions o;
-  po::options_description opts(
+  StudyCommand cmd(
       "granflow regimes [options]\n\nOne disk (n = 1) on the rough slope over a grid of sin theta and a set of starts "
       "(u0, v0, drop height): each run stops (A), stays steady (B) or accelerates (C); fractions per sin theta, the "
       "A/B and B/C boundaries and the band where the outcome depends on the start.\n\nOptions");
-  Common c;
-  add_common(opts, c);
-  opts.add_options()("sin-theta", po::value<std::string>(), "grid of sin theta (default 0.05:0.25:0.005)")(
+  cmd.opts.add_options()("sin-theta", po::value<std::string>(), "grid of sin theta (default 0.05:0.25:0.005)")(
       "u0", po::value<std::string>(), "initial velocities down the slope (default 0.5,1,2,4)")(
       "v0", po::value<std::string>(), "initial vertical velocities (default 0)")(
       "repeats", po::value(&o.repeats), "starts per (u0, v0), each from another drop height (default 4)")(
@@ -160,26 +164,23 @@ int cmd_regimes(const std::vector<std::string>& args) {
       "trend-alpha", po::value(&o.trend_alpha), "level of the growth test of E over the final window (default 0.01)")(
       "same-velocity", po::value(&o.same_velocity_tolerance), "steady starts agree when sd/mean <= this (default 0.1)")(
       "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)");
-  const auto parsed = parse_study(args, opts, c, o.study);
+  const auto parsed = parse_study(args, cmd, o.study);
   if (!parsed) return 0;
   const po::variables_map& vm = *parsed;
   o.sin_theta = values(vm, "sin-theta", studies::default_regimes_grid());
   o.u0 = values(vm, "u0", o.u0);
   o.v0 = values(vm, "v0", o.v0);
   const auto r = studies::run_regimes(o);
-  return finish("regimes", c, vm, r, studies::regimes_table, studies::regimes_json, studies::regimes_plots);
+  return finish("regimes", cmd.c, vm, r, studies::regimes_table, studies::regimes_json, studies::regimes_plots);
 }
 
 int cmd_phase_diagram(const std::vector<std::string>& args) {
-  studies::mpi::Session mpi_session;
   studies::PhaseDiagramOptions o;
-  po::options_description opts(
+  StudyCommand cmd(
       "granflow phase-diagram [options]\n\nThe paper's phase diagram (fig. 3) at L = 20.04: per (sin theta, rho) point "
       "--trials runs; accelerated if mean E exceeds 500 by t_max, static if it falls below --static-below, uniform "
       "otherwise; a point takes the class of more than half its runs.\n\nOptions");
-  Common c;
-  add_common(opts, c);
-  opts.add_options()("sin-theta", po::value<std::string>(), "grid of sin theta (default 0.1:0.5:0.05)")(
+  cmd.opts.add_options()("sin-theta", po::value<std::string>(), "grid of sin theta (default 0.1:0.5:0.05)")(
       "rho", po::value<std::string>(), "grid of rho = n / L (default 0.25:1.5:0.25)")(
       "trials", po::value(&o.trials), "runs per point (default 10)")("t-max", po::value(&o.t_max), "length of each run (default 20000)")(
       "accelerated-above", po::value(&o.accelerated_above), "accelerated: mean E above this (default 500)")(
@@ -189,7 +190,7 @@ int cmd_phase_diagram(const std::vector<std::string>& args) {
       "n-s", po::value(&o.n_s), "base disks: L = 1.002 n_s (default 20)")("alpha", po::value(&o.alpha), "drop height spread: y(0) = 1.002 + alpha xi (default 3)")(
       "quick", "a small grid that finishes in about five minutes on two cores: sin theta 0.3,0.4,0.45,0.5 x rho "
                "0.5,0.65,1; 3 trials; t_max 5000 (other options still override)");
-  const auto parsed = parse_study(args, opts, c, o.study);
+  const auto parsed = parse_study(args, cmd, o.study);
   if (!parsed) return 0;
   const po::variables_map& vm = *parsed;
   if (vm.count("quick")) {
@@ -202,29 +203,26 @@ int cmd_phase_diagram(const std::vector<std::string>& args) {
   o.sin_theta = values(vm, "sin-theta", o.sin_theta.empty() ? studies::default_phase_sin_theta() : o.sin_theta);
   o.rho = values(vm, "rho", o.rho.empty() ? studies::default_phase_rho() : o.rho);
   const auto r = studies::run_phase_diagram(o);
-  return finish("phase-diagram", c, vm, r, studies::phase_diagram_table, studies::phase_diagram_json,
+  return finish("phase-diagram", cmd.c, vm, r, studies::phase_diagram_table, studies::phase_diagram_json,
                 studies::phase_diagram_plots);
 }
 
 int cmd_scaling_study(const std::vector<std::string>& args) {
-  studies::mpi::Session mpi_session;
   studies::ScalingOptions o;
-  po::options_description opts(
+  StudyCommand cmd(
       "granflow scaling-study [options]\n\nLong runs at sin theta = 0.45 over system sizes L and densities rho, several "
       "seeds each: onset of clustering or censoring, clustered or not, cluster length l and height h; then beta, "
       "beta', L_c with intervals and the survival of uniform flow per L.\n\nThe default is small (L 125.25,250.5,501; "
       "rho 0.75; 2 seeds; t_end 3000: minutes). --paper: L 250.5,501,1002,2004; rho 0.75,1; 5 seeds; t_end 10000 (about "
       "seven CPU-hours here; docs/results.md).\n\nOptions");
-  Common c;
-  add_common(opts, c);
-  opts.add_options()("L", po::value<std::string>(), "system sizes, each 1.002 n_s (default 125.25,250.5,501)")(
+  cmd.opts.add_options()("L", po::value<std::string>(), "system sizes, each 1.002 n_s (default 125.25,250.5,501)")(
       "rho", po::value<std::string>(), "densities (default 0.75)")("seeds", po::value(&o.seeds), "runs per (L, rho) (default 2)")(
       "t-end", po::value(&o.t_end), "length of each run (default 3000)")(
       "sin-theta", po::value(&o.sin_theta), "slope of every run (default 0.45)")(
       "transient", po::value(&o.transient), "analysis starts at this time (default 300)")(
       "snapshot-every", po::value(&o.snapshot_every), "frames for the cluster geometry (default 10)")(
       "paper", "the paper-size setting (other options still override)");
-  const auto parsed = parse_study(args, opts, c, o.study);
+  const auto parsed = parse_study(args, cmd, o.study);
   if (!parsed) return 0;
   const po::variables_map& vm = *parsed;
   if (vm.count("paper")) {
@@ -237,7 +235,7 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
   o.L = values(vm, "L", o.L);
   o.rho = values(vm, "rho", o.rho);
   const auto r = studies::run_scaling(o);
-  return finish("scaling-study", c, vm, r, studies::scaling_table, studies::scaling_json, studies::scaling_plots);
+  return finish("scaling-study", cmd.c, vm, r, studies::scaling_table, studies::scaling_json, studies::scaling_plots);
 }
 
 }  // namespace granflow::cli

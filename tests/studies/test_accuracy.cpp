@@ -173,6 +173,10 @@ TEST(Accuracy, CommandLine) {
   const auto ok = test::shell(test::kGranflow + " accuracy --integrators verlet --dt 2e-4,4e-4 --seeds 2 --t-flow 1 -q --json 2>&1");
   EXPECT_EQ(ok.code, 0) << ok.out;
   EXPECT_NE(ok.out.find("\"integrator\": \"verlet\",\n      \"dt\": 4e-04"), std::string::npos) << ok.out;
+  // --dt is a list as the studies read it; a bad item is named.
+  const auto bad_item = test::shell(test::kGranflow + " accuracy --dt 1e-4,abc -q 2>&1");
+  EXPECT_EQ(bad_item.code, 2);
+  EXPECT_NE(bad_item.out.find("--dt 1e-4,abc: 'abc' is not a number"), std::string::npos) << bad_item.out;
   const auto bad = test::shell(test::kGranflow + " accuracy --dt 3e-4 -q 2>&1");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("granflow accuracy: error: accuracy: dt = 3e-04 does not divide t_single = 10 into whole "
