@@ -16,6 +16,12 @@ void part(JsonWriter& w, const Part& p) {
   else w.field("missing", p.missing);
 }
 
+// A member object that starts with its part's availability.
+void begin_part(JsonWriter& w, std::string_view name, const Part& p) {
+  w.key(name).begin_object();
+  part(w, p);
+}
+
 void trend(JsonWriter& w, const TrendResult& t) {
   w.key("trend").begin_object();
   w.field("verdict", to_string(t.verdict)).field("why", t.why).field("slope", t.slope);
@@ -26,8 +32,7 @@ void trend(JsonWriter& w, const TrendResult& t) {
 }
 
 void stats(JsonWriter& w, std::string_view name, const Plateau& p) {
-  w.key(name).begin_object();
-  part(w, p);
+  begin_part(w, name, p);
   w.field("t_begin", p.t_begin).field("t_end", p.t_end);  // t_end null: to the end of the run
   w.field("samples", p.stats.n).field("mean", p.stats.mean).field("standard_error", p.stats.standard_error);
   w.field("sd", p.stats.stddev).field("tau_int", p.stats.tau_int).field("n_eff", p.stats.n_eff);
@@ -52,8 +57,7 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.key("options").begin_object().field("transient", r.transient).field("dt_flux", r.dt_flux).end_object();
 
   const FlowState& f = r.flow;
-  w.key("flow").begin_object();
-  part(w, f);
+  begin_part(w, "flow", f);
   w.field("state", f.state).field("why", f.why).field("final_mean_E", f.final_mean_E);
   w.field("max_mean_E", f.max_mean_E).field("growing", f.growing);
   w.field("static_below", f.static_below).field("accelerated_above", f.accelerated_above);
@@ -61,16 +65,14 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.end_object();
 
   const ClusteringVerdict& c = r.clustering;
-  w.key("clustering").begin_object();
-  part(w, c);
+  begin_part(w, "clustering", c);
   w.field("clustered", c.clustered).field("flux_line", c.flux_line).field("geometric", c.geometric).field("p_red", c.p_red).field("p_red_chi_square", c.p_red_chi_square);
   w.field("p_white", c.p_white).field("alpha", c.alpha).field("period", c.period).field("v_c", c.v_c);
   w.field("t_begin", c.t_begin).field("bins", c.bins).field("episode", c.episode);
   w.end_object();
 
   const FlowClassSummary& fc = r.flow_class;
-  w.key("flow_class").begin_object();
-  part(w, fc);
+  begin_part(w, "flow_class", fc);
   w.field("verdict", fc.verdict).field("t_begin", fc.t_begin).field("t_end", fc.t_end);
   w.field("mean_velocity", fc.mean_velocity);
   w.key("evidence").begin_array();
@@ -122,15 +124,13 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.end_object();
 
   const FluxSummary& fl = r.flux;
-  w.key("flux").begin_object();
-  part(w, fl);
+  begin_part(w, "flux", fl);
   w.field("t_begin", fl.t_begin).field("t_end", fl.t_end).field("dt", fl.dt).field("bins", fl.bins);
   w.field("down", fl.down).field("up", fl.up).field("mean_Phi", fl.mean_Phi).field("sd_Phi", fl.sd_Phi);
   w.end_object();
 
   const OnsetSummary& on = r.onset;
-  w.key("onset").begin_object();
-  part(w, on);
+  begin_part(w, "onset", on);
   w.field("censored", on.censored).field("before_reference", on.before_reference);
   w.field("t_onset", on.t_onset).field("t_detect", on.t_detect);
   w.field("t_end", on.t_end).field("reference_begin", on.reference_begin).field("reference_end", on.reference_end);
@@ -139,8 +139,7 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.end_object();
 
   const ClusterEpisodes& ce = r.cluster_episodes;
-  w.key("cluster_episodes").begin_object();
-  part(w, ce);
+  begin_part(w, "cluster_episodes", ce);
   w.field("dissolved", ce.dissolved).field("longest_frames", ce.longest_frames);
   w.key("episodes").begin_array();
   for (const Episode& e : ce.episodes) {
@@ -151,8 +150,7 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.end_object();
 
   const ClusterGeometry& cg = r.cluster;
-  w.key("cluster").begin_object();
-  part(w, cg);
+  begin_part(w, "cluster", cg);
   w.field("t_from", cg.t_from).field("snapshots", cg.snapshots).field("found", cg.found);
   w.field("l", cg.length).field("l_error", cg.length_error).field("core_l", cg.core_length);
   w.field("core_l_error", cg.core_length_error).field("h", cg.height).field("h_error", cg.height_error);
@@ -160,8 +158,7 @@ void run_object(JsonWriter& w, const RunSummary& r) {
   w.end_object();
 
   const SpeedSummary& sp = r.speed;
-  w.key("cluster_speed").begin_object();
-  part(w, sp);
+  begin_part(w, "cluster_speed", sp);
   w.field("speed", sp.speed).field("error", sp.error).field("points", sp.points);
   w.field("t_begin", sp.t_begin).field("t_end", sp.t_end).field("v_c", sp.v_c);
   w.field("relative_difference", sp.relative_difference).field("tolerance", sp.tolerance);
@@ -190,8 +187,7 @@ void array(JsonWriter& w, std::string_view name, const std::vector<T>& v) {
 // curve and median; the median is null when the part is missing.
 void lifetimes(JsonWriter& w, std::string_view name, const Part& p, const std::vector<double>& times,
                const std::vector<int>& observed, const KaplanMeier& km, const MedianLifetime& median) {
-  w.key(name).begin_object();
-  part(w, p);
+  begin_part(w, name, p);
   array(w, "lifetimes", times);
   array(w, "observed", observed);
   w.key("kaplan_meier").begin_object();
@@ -215,8 +211,7 @@ std::string report_json(std::span<const RunSummary> runs, const EnsembleSummary*
   for (const RunSummary& r : runs) run_object(w, r);
   w.end_array();
   if (e) {
-    w.key("ensemble").begin_object();
-    part(w, *e);
+    begin_part(w, "ensemble", *e);
     w.field("runs", e->runs).field("accelerated", e->accelerated).field("static", e->static_);
     w.field("uniform", e->uniform).field("unknown", e->unknown).field("clustered", e->clustered);
     w.field("transient", e->transient).field("undecided", e->undecided).field("flagged", e->flagged);
