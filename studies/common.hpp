@@ -28,6 +28,26 @@ struct StudyOptions {
   std::vector<std::string> sets; // --set section.key=value applied to every task's scene
 };
 
+// What every study's result starts with: its options, its ensemble (costs,
+// and on MPI ranks other than 0 no results) and its comparison with the paper.
+template <class Options>
+struct StudyResult {
+  Options options;
+  EnsembleOutcome ensemble;
+  std::vector<Comparison> comparisons;
+};
+
+// The element of `items` that `same` picks, or a new one at the end (then
+// `created` is set): how a study groups its runs into points.
+template <class T, class Same>
+T& find_or_add(std::vector<T>& items, Same same, bool& created) {
+  created = false;
+  for (T& item : items)
+    if (same(item)) return item;
+  created = true;
+  return items.emplace_back();
+}
+
 // A study's scene as a value: the built-in defaults with the user's --set
 // applied (sim::apply_override, which names a bad key or value as a scene file
 // would). The study then sets its own fields, which win, and validates it

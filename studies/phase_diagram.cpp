@@ -158,12 +158,10 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
 std::vector<PhasePoint> phase_points(const std::vector<PhaseRun>& runs) {
   std::vector<PhasePoint> pts;
   for (const auto& r : runs) {
-    PhasePoint* p = nullptr;
-    for (auto& q : pts)
-      if (near(q.sin_theta, r.sin_theta) && near(q.rho, r.rho)) p = &q;
-    if (!p) {
-      pts.push_back({});
-      p = &pts.back();
+    bool created = false;
+    PhasePoint* p = &find_or_add(
+        pts, [&](const PhasePoint& q) { return near(q.sin_theta, r.sin_theta) && near(q.rho, r.rho); }, created);
+    if (created) {
       p->sin_theta = r.sin_theta;
       p->rho = r.rho;
       p->n = r.n;

@@ -60,12 +60,9 @@ struct PhasePoint {
   double mean_E_uniform = NAN;  // mean over its uniform runs of their late time-average
 };
 
-struct PhaseDiagramResult {
-  PhaseDiagramOptions options;
-  EnsembleOutcome ensemble;
+struct PhaseDiagramResult : StudyResult<PhaseDiagramOptions> {
   std::vector<PhaseRun> runs;
   std::vector<PhasePoint> points;
-  std::vector<Comparison> comparisons;
 };
 
 PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& options);

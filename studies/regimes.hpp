@@ -93,13 +93,10 @@ struct RegimeBoundaries {
   std::vector<double> stopped_in_B, stopped_in_C;
 };
 
-struct RegimesResult {
-  RegimesOptions options;
-  EnsembleOutcome ensemble;
+struct RegimesResult : StudyResult<RegimesOptions> {
   std::vector<RegimeRun> runs;
   std::vector<RegimePoint> points;
   RegimeBoundaries boundaries;
-  std::vector<Comparison> comparisons;
 };
 
 std::vector<double> default_regimes_grid();

@@ -33,11 +33,8 @@ struct RestitutionRow {
   bool within = false;                                 // both within tolerance
 };
 
-struct RestitutionResult {
-  RestitutionOptions options;
-  EnsembleOutcome ensemble;
+struct RestitutionResult : StudyResult<RestitutionOptions> {
   std::vector<RestitutionRow> rows;
-  std::vector<Comparison> comparisons;
 };
 
 // The analytic e_n and t_c: sim::contact::analytic_collision (libsim/contact/analytic.hpp).

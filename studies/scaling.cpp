@@ -201,12 +201,10 @@ ScalingResult run_scaling(const ScalingOptions& in) {
 std::vector<ScalingPoint> scaling_points(const std::vector<ScalingRun>& runs, double confidence) {
   std::vector<ScalingPoint> pts;
   for (const auto& r : runs) {
-    ScalingPoint* p = nullptr;
-    for (auto& q : pts)
-      if (near(q.L, r.L) && near(q.rho, r.rho)) p = &q;
-    if (!p) {
-      pts.push_back({});
-      p = &pts.back();
+    bool created = false;
+    ScalingPoint* p = &find_or_add(
+        pts, [&](const ScalingPoint& q) { return near(q.L, r.L) && near(q.rho, r.rho); }, created);
+    if (created) {
       p->L = r.L;
       p->rho = r.rho;
       p->n = r.n;

@@ -83,13 +83,10 @@ struct ScalingFit {
   analysis::CriticalSize L_c;
 };
 
-struct ScalingResult {
-  ScalingOptions options;
-  EnsembleOutcome ensemble;
+struct ScalingResult : StudyResult<ScalingOptions> {
   std::vector<ScalingRun> runs;
   std::vector<ScalingPoint> points;
   std::vector<ScalingFit> fits;
-  std::vector<Comparison> comparisons;
 };
 
 ScalingResult run_scaling(const ScalingOptions& options);
