@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/studies/common.hpp"
+#include "studies/common.hpp"
 #include "libanalysis/clusters/cluster.hpp"
 #include "libanalysis/fits/power_law.hpp"
 #include "libanalysis/lifetimes/exponential.hpp"
@@ -83,13 +83,10 @@ struct ScalingFit {
   analysis::CriticalSize L_c;
 };
 
-struct ScalingResult {
-  ScalingOptions options;
-  EnsembleOutcome ensemble;
+struct ScalingResult : StudyResult<ScalingOptions> {
   std::vector<ScalingRun> runs;
   std::vector<ScalingPoint> points;
   std::vector<ScalingFit> fits;
-  std::vector<Comparison> comparisons;
 };
 
 ScalingResult run_scaling(const ScalingOptions& options);

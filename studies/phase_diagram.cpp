@@ -1,9 +1,9 @@
-#include "cli/studies/phase_diagram.hpp"
+#include "studies/phase_diagram.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "cli/studies/grid.hpp"
+#include "studies/grid.hpp"
 #include "libanalysis/energy/trend.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
@@ -36,16 +36,17 @@ std::string task_id(const Spec& s) {
 }
 
 sim::Scene point_scene(const PhaseDiagramOptions& o, const Spec& sp, std::uint64_t seed) {
-  std::vector<std::string> sets = o.study.sets;
-  const auto f = [](double x) { return sim::format_number(x); };
-  for (const std::string& x : std::initializer_list<std::string>{fmt("scene.n_s=%d", o.n_s), "scene.rho=" + f(sp.rho), "scene.sin_theta=" + f(sp.sin_theta),
-        "scene.alpha=" + f(o.alpha), fmt("scene.seed=%llu", static_cast<unsigned long long>(seed)), "scene.t_end=" + f(o.t_max),
-        std::string("initial.layout=paper"), std::string("initial.u0=0"), std::string("initial.v0=0"),
-        std::string("output.energy_every=1"), std::string("output.snapshot_every=0"), std::string("output.track="),
-        std::string("output.checkpoint_wall=0"), "stop.mean_E_above=" + f(o.accelerated_above),
-        "stop.mean_E_below=" + f(o.static_below), "stop.below_after=" + f(o.below_after)})
-    sets.push_back(x);
-  return sim::parse_scene_text("", "the phase-diagram study", sets);
+  sim::Scene s = paper_scene(o.study, o.n_s, sp.sin_theta, o.alpha, seed, o.t_max);
+  s.rho_given = sp.rho;
+  s.u0 = 0.0;
+  s.v0 = 0.0;
+  s.energy_every = 1.0;
+  s.snapshot_every = 0.0;
+  s.track.clear();
+  s.stop_mean_E_above = o.accelerated_above;
+  s.stop_mean_E_below = o.static_below;
+  s.stop_below_after = o.below_after;
+  return validated(std::move(s));
 }
 
 bool near(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
@@ -74,10 +75,7 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
       }
   PhaseDiagramResult res;
   res.options = o;
-  RunnerOptions ro = o.study.runner;
-  ro.label = "phase-diagram";
-  res.ensemble = run_ensemble(
-      tasks,
+  res.ensemble = run_study("phase-diagram", o.study, tasks,
       [&](std::size_t i) {
         const sim::Scene sc = point_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id));
         sim::Run run(sc);
@@ -132,8 +130,7 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
         r.set("E_slope_error", slope_error);
         r.set("E_trend_p", p);
         return r;
-      },
-      ro);
+      });
   if (!res.ensemble.root) return res;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const Record& rec = res.ensemble.results[i];
@@ -161,12 +158,10 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
 std::vector<PhasePoint> phase_points(const std::vector<PhaseRun>& runs) {
   std::vector<PhasePoint> pts;
   for (const auto& r : runs) {
-    PhasePoint* p = nullptr;
-    for (auto& q : pts)
-      if (near(q.sin_theta, r.sin_theta) && near(q.rho, r.rho)) p = &q;
-    if (!p) {
-      pts.push_back({});
-      p = &pts.back();
+    bool created = false;
+    PhasePoint* p = &find_or_add(
+        pts, [&](const PhasePoint& q) { return near(q.sin_theta, r.sin_theta) && near(q.rho, r.rho); }, created);
+    if (created) {
       p->sin_theta = r.sin_theta;
       p->rho = r.rho;
       p->n = r.n;
@@ -310,64 +305,26 @@ std::string phase_diagram_table(const PhaseDiagramResult& r) {
 
 Json phase_diagram_json(const PhaseDiagramResult& r) {
   const auto& o = r.options;
-  Json j = Json::object();
-  j["study"] = "phase-diagram";
-  Json p = Json::object();
-  p["sin_theta"] = Json(o.sin_theta);
-  p["rho"] = Json(o.rho);
-  p["trials"] = o.trials;
-  p["t_max"] = o.t_max;
-  p["accelerated_above"] = o.accelerated_above;
-  p["static_below"] = o.static_below;
-  p["below_after"] = o.below_after;
-  p["n_s"] = o.n_s;
-  p["L"] = 1.002 * o.n_s;
-  p["alpha"] = o.alpha;
-  p["trend_alpha"] = o.trend_alpha;
-  p["seed"] = static_cast<std::int64_t>(o.study.seed);
-  j["parameters"] = p;
-  Json pts = Json::array();
-  for (const auto& q : r.points) {
-    Json x = Json::object();
-    x["sin_theta"] = q.sin_theta;
-    x["rho"] = q.rho;
-    x["n"] = q.n;
-    x["runs"] = q.runs;
-    x["accelerated"] = q.accelerated;
-    x["uniform"] = q.uniform;
-    x["static"] = q.static_;
-    x["failed"] = q.failed;
-    x["class"] = q.cls;
-    x["mean_E_uniform"] = q.mean_E_uniform;
-    x["trend_accelerated"] = q.trend_accelerated;
-    x["trend_uniform"] = q.trend_uniform;
-    x["trend_undecided"] = q.trend_undecided;
-    x["trend_class"] = q.trend_cls;
-    x["disagree"] = q.disagree;
-    pts.push(std::move(x));
-  }
-  j["points"] = pts;
-  Json runs = Json::array();
-  for (const auto& x : r.runs) {
-    Json y = Json::object();
-    y["sin_theta"] = x.sin_theta;
-    y["rho"] = x.rho;
-    y["trial"] = x.trial;
-    y["class"] = x.cls;
-    y["t_end"] = x.t_end;
-    y["final_E"] = x.final_E;
-    y["max_E"] = x.max_E;
-    y["mean_E_late"] = x.mean_E_late;
-    y["trend_class"] = x.trend_cls;
-    y["E_slope"] = x.E_slope;
-    y["E_slope_error"] = x.E_slope_error;
-    y["E_trend_p"] = x.E_trend_p;
-    runs.push(std::move(y));
-  }
-  j["runs"] = runs;
-  j["comparison"] = comparisons_json(r.comparisons);
-  j["run"] = run_info_json(r.ensemble);
-  return j;
+  const Json p = Json::object({{"sin_theta", Json(o.sin_theta)}, {"rho", Json(o.rho)}, {"trials", o.trials},
+                         {"t_max", o.t_max}, {"accelerated_above", o.accelerated_above},
+                         {"static_below", o.static_below}, {"below_after", o.below_after}, {"n_s", o.n_s},
+                         {"L", 1.002 * o.n_s}, {"alpha", o.alpha}, {"trend_alpha", o.trend_alpha},
+                         {"seed", static_cast<std::int64_t>(o.study.seed)}});
+  const Json pts = json_array(r.points, [](const auto& q) {
+    return Json::object({{"sin_theta", q.sin_theta}, {"rho", q.rho}, {"n", q.n}, {"runs", q.runs},
+                         {"accelerated", q.accelerated}, {"uniform", q.uniform}, {"static", q.static_},
+                         {"failed", q.failed}, {"class", q.cls}, {"mean_E_uniform", q.mean_E_uniform},
+                         {"trend_accelerated", q.trend_accelerated}, {"trend_uniform", q.trend_uniform},
+                         {"trend_undecided", q.trend_undecided}, {"trend_class", q.trend_cls},
+                         {"disagree", q.disagree}});
+  });
+  const Json runs = json_array(r.runs, [](const auto& x) {
+    return Json::object({{"sin_theta", x.sin_theta}, {"rho", x.rho}, {"trial", x.trial}, {"class", x.cls},
+                         {"t_end", x.t_end}, {"final_E", x.final_E}, {"max_E", x.max_E},
+                         {"mean_E_late", x.mean_E_late}, {"trend_class", x.trend_cls}, {"E_slope", x.E_slope},
+                         {"E_slope_error", x.E_slope_error}, {"E_trend_p", x.E_trend_p}});
+  });
+  return study_json("phase-diagram", p, {{"points", pts}, {"runs", runs}}, r.comparisons, r.ensemble);
 }
 
 void phase_diagram_plots(const PhaseDiagramResult& r, const std::string& dir) {

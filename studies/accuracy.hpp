@@ -27,10 +27,15 @@
 #include <string>
 #include <vector>
 
-namespace granflow::sim::study {
+#include "libanalysis/present/json.hpp"
+
+namespace granflow::studies::accuracy {
+
+// The name of every integrator of the registry, in its order.
+std::vector<std::string> every_integrator();
 
 struct AccuracyConfig {
-  std::vector<std::string> integrators{"gear3", "gear6", "verlet"};
+  std::vector<std::string> integrators = every_integrator();  // the registry's (libsim/integrate/registry.cpp)
   std::vector<double> dts{1e-5, 4e-5, 1e-4, 4e-4, 1e-3, 2e-3};  // about two a decade, dividing t_single and t_flow
   // numerics.free_flight of each point: step (every disk every step) and/or
   // jump (free flight in one jump); the references are always stepped.
@@ -95,12 +100,18 @@ struct Order {
   int points = 0;
 };
 
+// Where one disk on the slope ends: x (unwrapped), y, speed, E and the
+// distance from its start.
+struct SingleEnd {
+  double x = 0.0, y = 0.0, speed = 0.0, E = 0.0, travel = 0.0;
+};
+
 struct AccuracyReport {
   AccuracyConfig config;
   double en_pair_analytic = 0.0, en_base_analytic = 0.0;
   // Single-disk reference and an estimate of its own error (from the observed
   // order of the reference integrator: err(dt_min) (dt_ref / dt_min)^p).
-  double ref_x = 0.0, ref_y = 0.0, ref_speed = 0.0, ref_E = 0.0, ref_travel = 0.0;
+  SingleEnd ref;
   double ref_single_error = 0.0;
   FlowResult ref_flow;
   std::vector<Point> points;
@@ -123,12 +134,12 @@ std::optional<Point> cheapest_meeting(const std::vector<Point>& points, double t
 std::vector<Order> observed_orders(const std::vector<Point>& points, double floor);
 
 std::string format_table(const AccuracyReport& r);
-std::string to_json(const AccuracyReport& r);
-// Writes DIR/accuracy.dat, DIR/work_precision.gp and runs gnuplot on it for
-// DIR/work_precision.png (error against wall time) and DIR/error_vs_dt.png;
-// also DIR/work_precision_cpu.png (against CPU time), the table and the JSON
-// (DIR/accuracy.txt, DIR/accuracy.json).
+present::Json to_json(const AccuracyReport& r);
+// Writes DIR/accuracy.dat, DIR/work_precision.gp and runs gnuplot on it
+// (present::run_gnuplot) for DIR/work_precision.png (error against wall time)
+// and DIR/error_vs_dt.png; also DIR/work_precision_cpu.png (against CPU
+// time), the table and the JSON (DIR/accuracy.txt, DIR/accuracy.json).
 // Returns what it did (or why gnuplot did not run).
 std::string write_plots(const AccuracyReport& r, const std::string& dir);
 
-}  // namespace granflow::sim::study
+}  // namespace granflow::studies::accuracy

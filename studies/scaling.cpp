@@ -1,10 +1,10 @@
-#include "cli/studies/scaling.hpp"
+#include "studies/scaling.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "cli/studies/grid.hpp"
+#include "studies/grid.hpp"
 #include "libanalysis/report/analyze.hpp"
 #include "libanalysis/report/run_memory.hpp"
 #include "libsim/core/errors.hpp"
@@ -38,15 +38,13 @@ std::string task_id(const Spec& s) {
 }
 
 sim::Scene run_scene(const ScalingOptions& o, const Spec& sp, std::uint64_t seed) {
-  std::vector<std::string> sets = o.study.sets;
-  const auto f = [](double x) { return sim::format_number(x); };
-  for (const std::string& x : std::initializer_list<std::string>{fmt("scene.n_s=%d", sp.n_s), "scene.rho=" + f(sp.rho), "scene.sin_theta=" + f(o.sin_theta),
-        "scene.alpha=" + f(o.alpha), fmt("scene.seed=%llu", static_cast<unsigned long long>(seed)), "scene.t_end=" + f(o.t_end),
-        std::string("initial.layout=paper"), std::string("output.energy_every=1"),
-        "output.snapshot_every=" + f(o.snapshot_every), std::string("output.track=1"),
-        std::string("output.checkpoint_wall=0"), std::string("output.flux_x=")})
-    sets.push_back(x);
-  return sim::parse_scene_text("", "the scaling study", sets);
+  sim::Scene s = paper_scene(o.study, sp.n_s, o.sin_theta, o.alpha, seed, o.t_end);
+  s.rho_given = sp.rho;
+  s.energy_every = 1.0;
+  s.snapshot_every = o.snapshot_every;
+  s.track = {1};
+  s.flux_x.reset();
+  return validated(std::move(s));
 }
 
 }  // namespace
@@ -155,11 +153,9 @@ ScalingResult run_scaling(const ScalingOptions& in) {
   }
   ScalingResult res;
   res.options = o;
-  RunnerOptions ro = o.study.runner;
-  ro.label = "scaling-study";
-  res.ensemble = run_ensemble(
-      tasks, [&](std::size_t i) { return scaling_task(o, run_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id))); },
-      ro);
+  res.ensemble = run_study("scaling-study", o.study, tasks, [&](std::size_t i) {
+    return scaling_task(o, run_scene(o, specs[i], task_seed(o.study.seed, tasks[i].id)));
+  });
   if (!res.ensemble.root) return res;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const Record& rec = res.ensemble.results[i];
@@ -205,12 +201,10 @@ ScalingResult run_scaling(const ScalingOptions& in) {
 std::vector<ScalingPoint> scaling_points(const std::vector<ScalingRun>& runs, double confidence) {
   std::vector<ScalingPoint> pts;
   for (const auto& r : runs) {
-    ScalingPoint* p = nullptr;
-    for (auto& q : pts)
-      if (near(q.L, r.L) && near(q.rho, r.rho)) p = &q;
-    if (!p) {
-      pts.push_back({});
-      p = &pts.back();
+    bool created = false;
+    ScalingPoint* p = &find_or_add(
+        pts, [&](const ScalingPoint& q) { return near(q.L, r.L) && near(q.rho, r.rho); }, created);
+    if (created) {
       p->L = r.L;
       p->rho = r.rho;
       p->n = r.n;
@@ -422,111 +416,47 @@ std::string scaling_table(const ScalingResult& r) {
 
 Json scaling_json(const ScalingResult& r) {
   const auto& o = r.options;
-  Json j = Json::object();
-  j["study"] = "scaling-study";
-  Json p = Json::object();
-  p["L"] = Json(o.L);
-  p["rho"] = Json(o.rho);
-  p["seeds"] = o.seeds;
-  p["t_end"] = o.t_end;
-  p["sin_theta"] = o.sin_theta;
-  p["alpha"] = o.alpha;
-  p["transient"] = o.transient;
-  p["snapshot_every"] = o.snapshot_every;
-  p["dt_flux"] = o.dt_flux;
-  p["seed"] = static_cast<std::int64_t>(o.study.seed);
-  j["parameters"] = p;
-  Json runs = Json::array();
-  for (const auto& x : r.runs) {
-    Json y = Json::object();
-    y["L"] = x.L;
-    y["rho"] = x.rho;
-    y["seed_index"] = x.seed_index;
-    y["n"] = x.n;
-    y["end"] = x.end;
-    y["t_end"] = x.t_end;
-    y["clustered"] = x.clustered;
-    y["class"] = x.class_verdict;
-    y["periodic"] = x.periodic;
-    y["geometric"] = x.geometric;
-    y["clustered_early"] = x.clustered_early;
-    y["reference_end"] = x.reference_end;
-    y["p_red"] = x.p_red;
-    y["period"] = x.period;
-    y["v_c"] = x.v_c;
-    y["onset_censored"] = x.onset_censored;
-    y["t_onset"] = x.t_onset;
-    y["lifetime"] = x.lifetime;
-    y["lifetime_observed"] = x.lifetime_observed;
-    y["snapshots"] = x.snapshots;
-    y["found"] = x.found;
-    y["l"] = x.l;
-    y["l_error"] = x.l_error;
-    y["core_l"] = x.core_l;
-    y["h"] = x.h;
-    y["h_error"] = x.h_error;
-    y["E_before"] = x.E_before;
-    y["E_after"] = x.E_after;
-    runs.push(std::move(y));
-  }
-  j["runs"] = runs;
+  const Json p = Json::object({{"L", Json(o.L)}, {"rho", Json(o.rho)}, {"seeds", o.seeds}, {"t_end", o.t_end},
+                         {"sin_theta", o.sin_theta}, {"alpha", o.alpha}, {"transient", o.transient},
+                         {"snapshot_every", o.snapshot_every}, {"dt_flux", o.dt_flux},
+                         {"seed", static_cast<std::int64_t>(o.study.seed)}});
+  const Json runs = json_array(r.runs, [](const auto& x) {
+    return Json::object({{"L", x.L}, {"rho", x.rho}, {"seed_index", x.seed_index}, {"n", x.n}, {"end", x.end},
+                         {"t_end", x.t_end}, {"clustered", x.clustered}, {"class", x.class_verdict},
+                         {"periodic", x.periodic}, {"geometric", x.geometric},
+                         {"clustered_early", x.clustered_early}, {"reference_end", x.reference_end},
+                         {"p_red", x.p_red}, {"period", x.period}, {"v_c", x.v_c},
+                         {"onset_censored", x.onset_censored}, {"t_onset", x.t_onset}, {"lifetime", x.lifetime},
+                         {"lifetime_observed", x.lifetime_observed}, {"snapshots", x.snapshots}, {"found", x.found},
+                         {"l", x.l}, {"l_error", x.l_error}, {"core_l", x.core_l}, {"h", x.h},
+                         {"h_error", x.h_error}, {"E_before", x.E_before}, {"E_after", x.E_after}});
+  });
   Json pts = Json::array();
   for (const auto& q : r.points) {
-    Json y = Json::object();
-    y["L"] = q.L;
-    y["rho"] = q.rho;
-    y["n"] = q.n;
-    y["runs"] = q.runs;
-    y["clustered"] = q.clustered;
-    y["onsets"] = q.onsets;
-    y["clustered_early"] = q.early;
-    y["verdict"] = q.verdict;
-    y["l"] = q.l;
-    y["l_error"] = q.l_error;
-    y["h"] = q.h;
-    y["h_error"] = q.h_error;
-    Json km = Json::object();
-    km["time"] = Json(q.survival.time);
-    km["survival"] = Json(q.survival.survival);
-    km["lower"] = Json(q.survival.lower);
-    km["upper"] = Json(q.survival.upper);
-    y["survival"] = km;
-    y["median_lifetime"] = q.median.median;
-    y["median_lower"] = q.median.lower;
-    y["median_upper"] = q.median.upper;
-    y["exponential_mean"] = q.exponential.mean;
-    y["exponential_lower"] = q.exponential.mean_lower;
-    y["exponential_upper"] = q.exponential.mean_upper;
+    Json y = Json::object({{"L", q.L}, {"rho", q.rho}, {"n", q.n}, {"runs", q.runs}, {"clustered", q.clustered},
+                           {"onsets", q.onsets}, {"clustered_early", q.early}, {"verdict", q.verdict}, {"l", q.l},
+                           {"l_error", q.l_error}, {"h", q.h}, {"h_error", q.h_error}});
+    Json km = Json::object({{"time", Json(q.survival.time)}, {"survival", Json(q.survival.survival)},
+                            {"lower", Json(q.survival.lower)}, {"upper", Json(q.survival.upper)}});
+    y.add({{"survival", km}, {"median_lifetime", q.median.median}, {"median_lower", q.median.lower},
+           {"median_upper", q.median.upper}, {"exponential_mean", q.exponential.mean},
+           {"exponential_lower", q.exponential.mean_lower}, {"exponential_upper", q.exponential.mean_upper}});
     pts.push(std::move(y));
   }
-  j["points"] = pts;
   Json fits = Json::array();
   for (const auto& f : r.fits) {
-    Json y = Json::object();
-    y["rho"] = f.rho;
-    y["sizes"] = f.sizes;
-    y["fitted"] = f.fitted;
+    Json y = Json::object({{"rho", f.rho}, {"sizes", f.sizes}, {"fitted", f.fitted}});
     if (f.fitted) {
-      y["beta"] = f.length.exponent;
-      y["beta_lower"] = f.length.exponent_lower;
-      y["beta_upper"] = f.length.exponent_upper;
-      y["beta_prime"] = f.height.exponent;
-      y["beta_prime_lower"] = f.height.exponent_lower;
-      y["beta_prime_upper"] = f.height.exponent_upper;
-      y["beta_sum"] = f.sum.sum;
-      y["beta_sum_error"] = f.sum.error;
-      y["beta_sum_p"] = f.sum.p_value;
-      y["L_c_defined"] = f.L_c.defined;
-      y["L_c"] = f.L_c.L_c;
-      y["L_c_lower"] = f.L_c.lower;
-      y["L_c_upper"] = f.L_c.upper;
+      y.add({{"beta", f.length.exponent}, {"beta_lower", f.length.exponent_lower},
+             {"beta_upper", f.length.exponent_upper}, {"beta_prime", f.height.exponent},
+             {"beta_prime_lower", f.height.exponent_lower}, {"beta_prime_upper", f.height.exponent_upper},
+             {"beta_sum", f.sum.sum}, {"beta_sum_error", f.sum.error}, {"beta_sum_p", f.sum.p_value},
+             {"L_c_defined", f.L_c.defined}, {"L_c", f.L_c.L_c}, {"L_c_lower", f.L_c.lower},
+             {"L_c_upper", f.L_c.upper}});
     }
     fits.push(std::move(y));
   }
-  j["fits"] = fits;
-  j["comparison"] = comparisons_json(r.comparisons);
-  j["run"] = run_info_json(r.ensemble);
-  return j;
+  return study_json("scaling-study", p, {{"runs", runs}, {"points", pts}, {"fits", fits}}, r.comparisons, r.ensemble);
 }
 
 void scaling_plots(const ScalingResult& r, const std::string& dir) {
