@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,16 @@ sim::Scene with_mode(std::vector<std::string> sets, const char* mode) {
   return sim::parse_scene_text("", "test", sets);
 }
 
+// The scene run to its end stepped and with jumps, each from the same start.
+struct BothModes {
+  sim::Run step, jump;
+  explicit BothModes(const std::vector<std::string>& sets)
+      : step(with_mode(sets, "step")), jump(with_mode(sets, "jump")) {
+    step.run(nullptr, {});
+    jump.run(nullptr, {});
+  }
+};
+
 bool same_bits(const sim::State& a, const sim::State& b) {
   return a.step == b.step && a.x == b.x && a.y == b.y && a.vx == b.vx && a.vy == b.vy && a.phi == b.phi &&
          a.omega == b.omega;
@@ -41,9 +53,8 @@ const std::vector<std::string> kFlow{"scene.n=20", "scene.t_end=30"};
 TEST(FreeFlight, ALongFlightIsTheSteppedParabolaForAFewPercentOfTheSteps) {
   const std::vector<std::string> thrown{"scene.n=1", "initial.layout=list", "initial.x=3", "initial.y=40",
                                         "initial.u=0.5", "initial.v=2", "scene.t_end=5"};
-  sim::Run step(with_mode(thrown, "step")), jump(with_mode(thrown, "jump"));
-  step.run(nullptr, {});
-  jump.run(nullptr, {});
+  BothModes both(thrown);
+  sim::Run &step = both.step, &jump = both.jump;
   const sim::State &a = step.state(), &b = jump.state();
   ASSERT_EQ(a.step, b.step);
   // Still in the air at t = 5 (y = 40 + 2 t - cos(theta) t^2 / 2 > 20).
@@ -66,9 +77,8 @@ TEST(FreeFlight, ALongFlightIsTheSteppedParabolaForAFewPercentOfTheSteps) {
 TEST(FreeFlight, ABounceOnTheBaseReboundsAsWhenStepped) {
   const std::vector<std::string> drop{"scene.n=1", "initial.layout=list", "initial.x=5.3", "initial.y=6",
                                       "scene.sin_theta=0", "scene.t_end=4", "output.energy_every=0.01"};
-  sim::Run step(with_mode(drop, "step")), jump(with_mode(drop, "jump"));
-  step.run(nullptr, {});
-  jump.run(nullptr, {});
+  BothModes both(drop);
+  sim::Run &step = both.step, &jump = both.jump;
   const auto &es = step.energy(), &ej = jump.energy();
   ASSERT_EQ(es.size(), ej.size());
   double worst = 0.0, peak = 0.0;
@@ -123,30 +133,50 @@ TEST(FreeFlight, InDiluteFlowFewDiskStepsAreStepped) {
   EXPECT_LE(c.contact_disk_steps, c.active_disk_steps);
 }
 
-// A damaged checkpoint cannot send a disk back in time.
-TEST(FreeFlight, ACheckpointWithAFutureFreeStepIsRefused) {
+namespace {
+
+// The error restoring a checkpoint of the dilute flow (jump mode, step 50000)
+// gives once `damage` has changed the run's arrays; empty if it restores.
+std::string refusal_after(const std::function<void(sim::Run&)>& damage) {
   const auto dir = std::filesystem::temp_directory_path() / ("granflow-ff2-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "c.ckpt").string();
   sim::Run first(with_mode(kFlow, "jump"));
   first.advance(50000);
-  std::size_t k = 0;
-  while (k < 20 && !first.free_flight()->is_free(k)) ++k;
-  ASSERT_LT(k, 20u);
-  for (auto& a : first.checkpoint_arrays())
-    if (a.name == "flight/since") (*std::get<std::vector<std::int64_t>*>(a.ref))[k] = 50000 + 7;
+  damage(first);
   sim::write_checkpoint(path, first, 0);
   sim::Run second(with_mode(kFlow, "jump"));
+  std::string message;
   try {
     sim::restore_checkpoint(path, second);
-    FAIL() << "restored";
   } catch (const sim::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("flight/since or flight/wake of disk " + std::to_string(k + 1) +
-                                         " lies outside the run's present (damaged checkpoint)"),
-              std::string::npos)
-        << e.what();
+    message = e.what();
   }
   std::filesystem::remove_all(dir);
+  return message;
+}
+
+template <class T>
+T& array_of(sim::Run& run, const std::string& name, std::size_t k) {
+  for (auto& a : run.checkpoint_arrays())
+    if (a.name == name) return (*std::get<std::vector<T>*>(a.ref))[k];
+  throw std::runtime_error("no array " + name);
+}
+
+}  // namespace
+
+// A damaged checkpoint cannot send a disk back in time.
+TEST(FreeFlight, ACheckpointWithAFutureFreeStepIsRefused) {
+  std::size_t k = 0;
+  const std::string message = refusal_after([&](sim::Run& run) {
+    while (k < 20 && !run.free_flight()->is_free(k)) ++k;
+    ASSERT_LT(k, 20u);
+    array_of<std::int64_t>(run, "flight/since", k) = 50000 + 7;
+  });
+  EXPECT_NE(message.find("flight/since or flight/wake of disk " + std::to_string(k + 1) +
+                         " lies outside the run's present (damaged checkpoint)"),
+            std::string::npos)
+      << message;
 }
 
 // The pair list's frame drifts with the mean velocity: a row of disks flying
@@ -157,9 +187,8 @@ TEST(FreeFlight, AListDriftsWithTheFlowSoARowFlyingTogetherKeepsIt) {
   const std::vector<std::string> row{"scene.n=6", "scene.n_s=40", "initial.layout=list",
                                      "initial.x=3,4.5,6,7.5,9,10.5", "initial.y=60,60,60,60,60,60",
                                      "initial.u=6,6,6,6,6,6", "initial.v=1,1,1,1,1,1", "scene.t_end=3"};
-  sim::Run step(with_mode(row, "step")), jump(with_mode(row, "jump"));
-  step.run(nullptr, {});
-  jump.run(nullptr, {});
+  BothModes both(row);
+  sim::Run &step = both.step, &jump = both.jump;
   for (std::size_t i = 0; i < 6; ++i) {
     EXPECT_NEAR(jump.state().x[i], step.state().x[i], 1e-9);
     EXPECT_NEAR(jump.state().y[i], step.state().y[i], 1e-9);
@@ -167,29 +196,16 @@ TEST(FreeFlight, AListDriftsWithTheFlowSoARowFlyingTogetherKeepsIt) {
   // At rest the list would last 0.15 / 6 = 0.025 of time: 120 builds in t = 3.
   // Drifting, only the fall's common g t^2 / 2 moves the row off its frame.
   EXPECT_LE(jump.free_flight()->counters().list_builds, 12);
+  EXPECT_GE(jump.free_flight()->counters().list_builds, 1);  // the list is kept by the schedule, not the pair term
 }
 
 // A damaged list frame in a checkpoint is refused by name.
 TEST(FreeFlight, ACheckpointWithADamagedListFrameIsRefused) {
-  const auto dir = std::filesystem::temp_directory_path() / ("granflow-ff3-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "c.ckpt").string();
-  sim::Run first(with_mode(kFlow, "jump"));
-  first.advance(50000);
-  for (auto& a : first.checkpoint_arrays())
-    if (a.name == "flight/frame_step") (*std::get<std::vector<std::int64_t>*>(a.ref))[0] = 50000 + 3;
-  sim::write_checkpoint(path, first, 0);
-  sim::Run second(with_mode(kFlow, "jump"));
-  try {
-    sim::restore_checkpoint(path, second);
-    FAIL() << "restored";
-  } catch (const sim::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(
-                  "flight/frame or flight/frame_step is not a drift velocity and a past step (damaged checkpoint)"),
-              std::string::npos)
-        << e.what();
-  }
-  std::filesystem::remove_all(dir);
+  const std::string message =
+      refusal_after([](sim::Run& run) { array_of<std::int64_t>(run, "flight/frame_step", 0) = 50000 + 3; });
+  EXPECT_NE(message.find("flight/frame or flight/frame_step is not a drift velocity and a past step (damaged checkpoint)"),
+            std::string::npos)
+      << message;
 }
 
 namespace {
