@@ -225,9 +225,10 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   list_->build(view);
   ++counters_.list_builds;
   rebuild_adjacency();
-  // New neighbours: every free disk's wake is computed afresh. Most come out
-  // as they were (the disk's own limit binds), and their queued events stay
-  // valid: only the changed ones are queued again, after the pass.
+  // New neighbours: every free disk's wake is computed afresh. The queue holds
+  // for every free disk an event no later than its wake (an earlier one is
+  // put back at the wake when it comes up), so only wakes that moved earlier
+  // are queued, after the pass.
   old_wake_.assign(wake_.begin(), wake_.end());
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i]) wake_[i] = kNever;
@@ -246,7 +247,7 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   }
   defer_queue_ = false;
   for (std::size_t i = 0; i < free_.size(); ++i)
-    if (free_[i] && wake_[i] != old_wake_[i]) queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
+    if (free_[i] && wake_[i] < old_wake_[i]) queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i] && wake_[i] <= s) wake(i, s, cause_of(i));
 }
@@ -406,31 +407,35 @@ void FreeFlight::wake(std::size_t i, std::int64_t s, WakeCause why) {
   ++counters_.wakes;
 }
 
-std::int64_t FreeFlight::next_wake() {
+bool FreeFlight::settle_top() {
+  // Each free disk has a queued event no later than its wake: events of disks
+  // no longer free, or superseded by an earlier one, are dropped; an event
+  // whose disk's wake has moved later goes back in at that wake.
   while (!queue_.empty()) {
     const Event e = queue_.top();
-    if (free_[e.disk] && wake_[e.disk] == e.step) return e.step;
+    if (free_[e.disk] && wake_[e.disk] == e.step) return true;
     queue_.pop();
+    if (free_[e.disk] && wake_[e.disk] > e.step) queue_.push({wake_[e.disk], e.disk});
   }
-  return kNever;
+  return false;
 }
 
+std::int64_t FreeFlight::next_wake() { return settle_top() ? queue_.top().step : kNever; }
+
 void FreeFlight::wake_due(std::int64_t s) {
-  while (!queue_.empty()) {
+  while (settle_top()) {
     const Event e = queue_.top();
-    if (!(free_[e.disk] && wake_[e.disk] == e.step)) {
-      queue_.pop();
-      continue;
-    }
     if (e.step > s) break;
-    queue_.pop();
     if (cause_of(e.disk) == WakeCause::list && list_) {
       // A free disk about to leave the list's reach: the list is rebuilt (with
       // every disk where it is now) rather than the disk stepped; the rebuild
-      // computes every free disk's wake afresh and wakes those it must.
+      // computes every free disk's wake afresh and wakes those it must. The
+      // event stays queued: no later than the disk's new wake, it is put back
+      // there (or dropped) by settle_top.
       rebuild_list(s);
       continue;
     }
+    queue_.pop();
     wake(e.disk, s, cause_of(e.disk));
   }
   if (active_dirty_) rebuild_active();

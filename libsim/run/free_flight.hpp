@@ -125,6 +125,8 @@ class FreeFlight {
   bool can_try(std::size_t i, std::int64_t s) const;
   void try_free(std::size_t i, std::int64_t s);
   void set_wake(std::size_t i, std::int64_t w, WakeCause why);
+  // Brings the queue's top to a due event of a free disk; false if none is left.
+  bool settle_top();
   bool list_due() const;
   double list_reach(double speed) const;
   // The pair list is valid while every disk is within list_reach of its build
