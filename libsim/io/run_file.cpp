@@ -167,6 +167,15 @@ std::vector<double>* thermo_column(ThermoSeries& t, std::string_view name) {
   return &t.T_gran;
 }
 
+// Every series in the file (mean E, tracked E, crossings) keeps its own step
+// and time columns; its new rows, m from row a on, go into both at once so the
+// two stay the same length.
+void append_step_time(hid_t g, const std::vector<std::int64_t>& step, const std::vector<double>& time, std::size_t a,
+                      std::size_t m) {
+  h5::Appendable(g, "step", H5T_NATIVE_INT64).append(step.data() + a, m);
+  h5::Appendable(g, "time", H5T_NATIVE_DOUBLE).append(time.data() + a, m);
+}
+
 }  // namespace
 
 // The rows of the run being continued up to the step it continues from:
@@ -327,12 +336,10 @@ void RunFileWriter::flush(const std::string& file) {
   if (e.size() > energy_written_) {
     const std::size_t a = energy_written_, m = e.size() - a;
     h5::Handle g = h5::open_group(f, "observables/mean_E");
-    h5::Appendable(g, "step", H5T_NATIVE_INT64).append(e.step.data() + a, m);
-    h5::Appendable(g, "time", H5T_NATIVE_DOUBLE).append(e.time.data() + a, m);
+    append_step_time(g, e.step, e.time, a, m);
     h5::Appendable(g, "value", H5T_NATIVE_DOUBLE).append(e.mean_E.data() + a, m);
     h5::Handle t = h5::open_group(f, "observables/E_tracked");
-    h5::Appendable(t, "step", H5T_NATIVE_INT64).append(e.step.data() + a, m);
-    h5::Appendable(t, "time", H5T_NATIVE_DOUBLE).append(e.time.data() + a, m);
+    append_step_time(t, e.step, e.time, a, m);
     if (k) h5::Appendable(t, "value", H5T_NATIVE_DOUBLE).append(e.E_tracked.data() + a * k, m);
     energy_written_ = e.size();
   }
@@ -340,8 +347,7 @@ void RunFileWriter::flush(const std::string& file) {
   if (c.size() > crossings_written_) {
     const std::size_t a = crossings_written_, m = c.size() - a;
     h5::Handle g = h5::open_group(f, "crossings");
-    h5::Appendable(g, "step", H5T_NATIVE_INT64).append(c.step.data() + a, m);
-    h5::Appendable(g, "time", H5T_NATIVE_DOUBLE).append(c.time.data() + a, m);
+    append_step_time(g, c.step, c.time, a, m);
     h5::Appendable(g, "particle", H5T_NATIVE_INT32).append(c.particle.data() + a, m);
     h5::Appendable(g, "direction", H5T_NATIVE_INT8).append(c.direction.data() + a, m);
     crossings_written_ = c.size();
