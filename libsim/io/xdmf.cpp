@@ -52,6 +52,15 @@ struct Writer {
     }
     out << indent << "</DataItem>\n";
   }
+
+  // A per-disk attribute of frame k: the slab of `set`, as `slab` takes it,
+  // inside the Attribute element that names it for ParaView.
+  void attribute(const char* name, const char* attribute_type, const std::string& set, const char* number_type,
+                 int precision, std::size_t k, std::size_t components, std::size_t first, std::size_t take) {
+    out << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << attribute_type << "\" Center=\"Node\">\n";
+    slab(set, number_type, precision, k, components, first, take, "      ");
+    out << "    </Attribute>\n";
+  }
 };
 
 }  // namespace
@@ -83,24 +92,10 @@ std::string xdmf_document(const FrameReader& run, const std::string& h5_referenc
         << ":/particles/all/radius</DataItem>\n"
         << "    </Attribute>\n";
     // ParaView pads a two-component Vector with z = 0.
-    o << "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
-    w.slab("/particles/all/velocity/value", "Float", 8, k, 2, 0, 2, "      ");
-    o << "    </Attribute>\n";
-    if (run.has_spin()) {
-      o << "    <Attribute Name=\"omega\" AttributeType=\"Scalar\" Center=\"Node\">\n";
-      w.slab("/particles/all/angular_velocity/value", "Float", 8, k, 0, 0, 0, "      ");
-      o << "    </Attribute>\n";
-    }
-    if (run.has_angle()) {
-      o << "    <Attribute Name=\"angle\" AttributeType=\"Scalar\" Center=\"Node\">\n";
-      w.slab("/particles/all/angle/value", "Float", 8, k, 0, 0, 0, "      ");
-      o << "    </Attribute>\n";
-    }
-    if (run.has_image()) {
-      o << "    <Attribute Name=\"image_x\" AttributeType=\"Scalar\" Center=\"Node\">\n";
-      w.slab("/particles/all/image/value", "Int", 4, k, 2, 0, 1, "      ");
-      o << "    </Attribute>\n";
-    }
+    w.attribute("velocity", "Vector", "/particles/all/velocity/value", "Float", 8, k, 2, 0, 2);
+    if (run.has_spin()) w.attribute("omega", "Scalar", "/particles/all/angular_velocity/value", "Float", 8, k, 0, 0, 0);
+    if (run.has_angle()) w.attribute("angle", "Scalar", "/particles/all/angle/value", "Float", 8, k, 0, 0, 0);
+    if (run.has_image()) w.attribute("image_x", "Scalar", "/particles/all/image/value", "Int", 4, k, 2, 0, 1);
     o << "  </Grid>\n";
     if (n_s > 0 && run.format_minor() >= 1) {
       o << "  <Grid Name=\"base\" GridType=\"Uniform\">\n"
