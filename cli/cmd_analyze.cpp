@@ -64,17 +64,11 @@ int cmd_analyze(const std::vector<std::string>& args) {
       "base-type", po::value(&dump.base_type)->value_name("T"), "LAMMPS dump: atoms of type T are the rough base (default: none)")(
       "dt", po::value(&dump.dt)->value_name("DT"), "LAMMPS dump without ITEM: TIME: the time per timestep")(
       "sin-theta", po::value(&dump.sin_theta)->value_name("S"), "LAMMPS dump: the slope's sin theta, for the report");
-  po::options_description hidden;
-  hidden.add_options()("run", po::value(&runs)->composing());
-  po::positional_options_description pos;
-  pos.add("run", -1);
-  const po::variables_map vm = parse_command_line(args, opts, hidden, pos);
-  if (vm.count("help")) {
-    std::cout << opts << "\nThe figures: P_mean_E, P_flux, P_E1, P_spectrum, P_spacetime (P: the run file's name),\n"
-                         "and survival with several runs. GRANFLOW_GNUPLOT names another gnuplot.\n";
-    return 0;
-  }
-  if (runs.empty()) throw sim::InputError("no run file given");
+  const auto parsed = parse_runs_command(args, opts, runs,
+                                         "\nThe figures: P_mean_E, P_flux, P_E1, P_spectrum, P_spacetime (P: the run file's name),\n"
+                                         "and survival with several runs. GRANFLOW_GNUPLOT names another gnuplot.\n");
+  if (!parsed) return 0;
+  const po::variables_map& vm = *parsed;
   if (!(ao.dt_flux > 0.0) || !std::isfinite(ao.dt_flux)) throw sim::InputError("--dt-flux must be a positive number");
   if (vm.count("transient") && !(ao.transient >= 0.0 && std::isfinite(ao.transient)))
     throw sim::InputError("--transient must be a time >= 0");

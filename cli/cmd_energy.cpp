@@ -25,16 +25,7 @@ int cmd_energy(const std::vector<std::string>& args) {
   std::vector<std::string> runs;
   std::string at = "1,10,100,1000,10000";
   opts.add_options()("help,h", "this help")("at", po::value(&at), "comma-separated times (default 1,10,100,1000,10000)");
-  po::options_description hidden;
-  hidden.add_options()("run", po::value(&runs)->composing());
-  po::positional_options_description pos;
-  pos.add("run", -1);
-  const po::variables_map vm = parse_command_line(args, opts, hidden, pos);
-  if (vm.count("help")) {
-    std::cout << opts;
-    return 0;
-  }
-  if (runs.empty()) throw sim::InputError("no run file given");
+  if (!parse_runs_command(args, opts, runs)) return 0;
   std::vector<double> times;
   for (std::size_t start = 0; start <= at.size();) {
     const std::size_t comma = std::min(at.find(',', start), at.size());

@@ -47,4 +47,24 @@ inline std::optional<boost::program_options::variables_map> parse_run_command(
   return vm;
 }
 
+// A subcommand reading one or more run files (analyze, energy): collects them
+// into `runs`; on --help prints `visible` and then `help_tail` and returns
+// nullopt (the command then returns 0). Without a run file it refuses.
+inline std::optional<boost::program_options::variables_map> parse_runs_command(
+    const std::vector<std::string>& args, const boost::program_options::options_description& visible,
+    std::vector<std::string>& runs, const char* help_tail = "") {
+  namespace po = boost::program_options;
+  po::options_description hidden;
+  hidden.add_options()("run", po::value(&runs)->composing());
+  po::positional_options_description pos;
+  pos.add("run", -1);
+  po::variables_map vm = parse_command_line(args, visible, hidden, pos);
+  if (vm.count("help")) {
+    std::cout << visible << help_tail;
+    return std::nullopt;
+  }
+  if (runs.empty()) throw sim::InputError("no run file given");
+  return vm;
+}
+
 }  // namespace granflow::cli
