@@ -11,8 +11,10 @@
 #include "studies/regimes.hpp"
 #include "studies/restitution.hpp"
 #include "studies/scaling.hpp"
+#include "quiet.hpp"
 
 using namespace granflow::studies;
+using granflow::test::quiet_study;
 using Keys = std::vector<std::string>;
 
 namespace {
@@ -71,19 +73,13 @@ void expect_keys(const std::string& json, const Expected& expected) {
                                                                                   << "\n" << json;
 }
 
-StudyOptions quiet_study() {
-  StudyOptions s;
-  s.runner.quiet = true;
-  s.runner.jobs = 2;
-  return s;
-}
 
 }  // namespace
 
 TEST(JsonKeys, Restitution) {
   RestitutionOptions o;
   o.speeds = {1.0}; o.dts = {1e-4}; o.phases = 1;
-  o.study = quiet_study();
+  o.study = quiet_study(2);
   const std::string j = restitution_json(run_restitution(o)).dump();
   expect_keys(j, {{"", {"study", "parameters", "rows", "comparison", "run"}},
                    {"parameters", {"speeds", "dt", "phases", "tolerance_at_dt_1e-4", "contact_time_tolerance"}},
@@ -97,7 +93,7 @@ TEST(JsonKeys, Restitution) {
 TEST(JsonKeys, Regimes) {
   RegimesOptions o;
   o.sin_theta = {0.1}; o.u0 = {1.0}; o.repeats = 1; o.t_max = 100.0;
-  o.study = quiet_study();
+  o.study = quiet_study(2);
   const std::string j = regimes_json(run_regimes(o)).dump();
   expect_keys(j, {{"", {"study", "parameters", "points", "boundaries", "runs", "comparison", "run"}},
                    {"parameters", {"sin_theta", "u0", "v0", "repeats", "alpha", "t_max", "window", "stop_below",
@@ -118,7 +114,7 @@ TEST(JsonKeys, Regimes) {
 TEST(JsonKeys, PhaseDiagram) {
   PhaseDiagramOptions o;
   o.sin_theta = {0.45}; o.rho = {0.5}; o.trials = 1; o.t_max = 20.0;
-  o.study = quiet_study();
+  o.study = quiet_study(2);
   const std::string j = phase_diagram_json(run_phase_diagram(o)).dump();
   expect_keys(j, {{"", {"study", "parameters", "points", "runs", "comparison", "run"}},
                    {"parameters", {"sin_theta", "rho", "trials", "t_max", "accelerated_above", "static_below",
@@ -134,7 +130,7 @@ TEST(JsonKeys, PhaseDiagram) {
 TEST(JsonKeys, Scaling) {
   ScalingOptions o;
   o.L = {20.04}; o.rho = {1.0}; o.seeds = 1; o.t_end = 100.0; o.transient = 50.0; o.snapshot_every = 5.0;
-  o.study = quiet_study();
+  o.study = quiet_study(2);
   const std::string j = scaling_json(run_scaling(o)).dump();
   expect_keys(j, {{"", {"study", "parameters", "runs", "points", "fits", "comparison", "run"}},
                    {"parameters", {"L", "rho", "seeds", "t_end", "sin_theta", "alpha", "transient", "snapshot_every",

@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include "studies/phase_diagram.hpp"
+#include "quiet.hpp"
 
 using namespace granflow::studies;
+using granflow::test::quiet_study;
 
 TEST(PhaseDiagramStudy, AcceleratedAtRho05UniformAtRho1) {
   PhaseDiagramOptions o;
@@ -12,8 +14,7 @@ TEST(PhaseDiagramStudy, AcceleratedAtRho05UniformAtRho1) {
   o.trials = 3;
   // rho = 0.5 passes mean E = 500 near t = 900..1030 for these seeds; at rho = 1 mean E sits near 8.
   o.t_max = 1200.0;
-  o.study.runner.quiet = true;
-  o.study.runner.jobs = 2;
+  o.study = quiet_study(2);
   const PhaseDiagramResult r = run_phase_diagram(o);
   ASSERT_EQ(r.points.size(), 2u);
   EXPECT_EQ(r.points[0].cls, "accelerated");

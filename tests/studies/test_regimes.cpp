@@ -5,19 +5,40 @@
 #include <set>
 
 #include "studies/regimes.hpp"
+#include "quiet.hpp"
 
 using namespace granflow::studies;
+using granflow::test::quiet_study;
 
 namespace {
-RegimesResult study(double sin_theta, std::vector<double> u0, int repeats, double t_max) {
+RegimesOptions options(double sin_theta, std::vector<double> u0, int repeats, double t_max) {
   RegimesOptions o;
   o.sin_theta = {sin_theta};
   o.u0 = std::move(u0);
   o.repeats = repeats;
   o.t_max = t_max;
-  o.study.runner.quiet = true;
-  o.study.runner.jobs = 1;
-  return run_regimes(o);
+  o.study = quiet_study(1);
+  return o;
+}
+
+RegimesResult study(double sin_theta, std::vector<double> u0, int repeats, double t_max) {
+  return run_regimes(options(sin_theta, std::move(u0), repeats, t_max));
+}
+
+// The boundaries compare_regimes checks against the paper, as a grid might
+// have found them; the others keep their defaults.
+RegimeBoundaries found(double A_B, double B_high, double first_accelerated, double last_steady, double C_from,
+                       bool band_depends_on_start, int points_with_two_steady, int points_same_velocity) {
+  RegimeBoundaries b;
+  b.A_B = A_B;
+  b.B_high = B_high;
+  b.first_accelerated = first_accelerated;
+  b.last_steady = last_steady;
+  b.C_from = C_from;
+  b.band_depends_on_start = band_depends_on_start;
+  b.points_with_two_steady = points_with_two_steady;
+  b.points_same_velocity = points_same_velocity;
+  return b;
 }
 }  // namespace
 
@@ -113,25 +134,10 @@ TEST(RegimesStudy, BoundariesFromFractions) {
 TEST(RegimesStudy, ComparisonFlagsBoundariesThatDisagree) {
   const Reference ref = Reference::load();
   ASSERT_TRUE(ref.loaded()) << ref.problem();
-  RegimeBoundaries good;
-  good.A_B = 0.115;
-  good.B_high = 0.145;
-  good.first_accelerated = 0.145;
-  good.last_steady = 0.15;
-  good.C_from = 0.16;
-  good.band_depends_on_start = true;
-  good.points_with_two_steady = 3;
-  good.points_same_velocity = 3;
+  const RegimeBoundaries good = found(0.115, 0.145, 0.145, 0.15, 0.16, true, 3, 3);
   for (const auto& c : compare_regimes(good, ref)) EXPECT_EQ(c.verdict, Verdict::agree) << c.id << " " << c.measured;
-  RegimeBoundaries bad;
-  bad.A_B = 0.20;
-  bad.B_high = 0.22;
-  bad.first_accelerated = 0.30;
-  bad.last_steady = 0.22;
-  bad.C_from = 0.30;
-  bad.band_depends_on_start = false;  // every start stopped between 0.22 and 0.30
-  bad.points_with_two_steady = 3;
-  bad.points_same_velocity = 1;
+  // Every start stopped between 0.22 and 0.30: the band does not depend on the start.
+  const RegimeBoundaries bad = found(0.20, 0.22, 0.30, 0.22, 0.30, false, 3, 1);
   for (const auto& c : compare_regimes(bad, ref)) EXPECT_EQ(c.verdict, Verdict::disagree) << c.id << " " << c.measured;
   RegimeBoundaries none;  // nothing seen on the grid
   for (const auto& c : compare_regimes(none, ref)) EXPECT_EQ(c.verdict, Verdict::not_measured) << c.id;
@@ -144,14 +150,8 @@ TEST(RegimesStudy, ComparisonFlagsBoundariesThatDisagree) {
 // disk in long flights has a correlation time of ~30 here). The
 // threshold-only class stays beside it, and the two are counted as differing.
 TEST(RegimesStudy, GrowingWithoutThresholdIsNeverSteady) {
-  RegimesOptions o;
-  o.sin_theta = {0.30};
-  o.u0 = {3.0};
-  o.repeats = 3;
-  o.t_max = 1000.0;
+  RegimesOptions o = options(0.30, {3.0}, 3, 1000.0);
   o.accelerated_above = 1e30;
-  o.study.runner.quiet = true;
-  o.study.runner.jobs = 1;
   const RegimesResult r = run_regimes(o);
   ASSERT_EQ(r.runs.size(), 3u);
   for (const auto& x : r.runs) {

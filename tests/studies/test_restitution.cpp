@@ -8,16 +8,17 @@
 
 #include "studies/restitution.hpp"
 #include "libsim/contact/analytic.hpp"
+#include "quiet.hpp"
 
 using namespace granflow::studies;
+using granflow::test::quiet_study;
 
 namespace {
 RestitutionResult study(std::vector<double> dts) {
   RestitutionOptions o;
   o.speeds = {1.0, 3.0};
   o.dts = std::move(dts);
-  o.study.runner.quiet = true;
-  o.study.runner.jobs = 1;
+  o.study = quiet_study(1);
   return run_restitution(o);
 }
 }  // namespace
