@@ -441,15 +441,19 @@ void FreeFlight::wake_due(std::int64_t s) {
   if (active_dirty_) rebuild_active();
 }
 
+void FreeFlight::follow_list() {
+  if (list_ && list_builds_seen_ != list_->builds()) {  // built by the pair term's own rule: a frame at rest
+    set_frame(0.0, 0.0, state_->step);
+    rebuild_adjacency();
+  }
+}
+
 void FreeFlight::after_step(std::int64_t s) {
   // 1. The pair list, with every disk where it is now. With every disk active
   // the pair term keeps it by its own rule (skin/2); only the neighbour table
   // follows.
   if (n_free_ == 0 && list_) {
-    if (list_builds_seen_ != list_->builds()) {  // built by the pair term's own rule: a frame at rest
-      set_frame(0.0, 0.0, s);
-      rebuild_adjacency();
-    }
+    follow_list();
   } else if (list_due()) {
     rebuild_list(s);
   }

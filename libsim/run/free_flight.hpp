@@ -101,6 +101,9 @@ class FreeFlight {
   // After the step to s: wake free disks that an active one approaches, then
   // those whose wake step has come, then free the active disks that can fly.
   void after_step(std::int64_t s);
+  // after_step when no disk is free and every disk touched something: only
+  // the neighbour table follows the pair term's own rebuilds.
+  void follow_list();
   // All free disks (wakes with no active disk), up to step s.
   void wake_due(std::int64_t s);
   void wake(std::size_t i, std::int64_t s, WakeCause why);

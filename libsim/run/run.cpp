@@ -202,7 +202,9 @@ void Run::step_active(std::int64_t limit) {
     auto& c = flight_.counters();
     c.active_disk_steps += static_cast<std::int64_t>(state_.size());
     c.contact_disk_steps += in_contact;
-    flight_.after_step(state_.step);
+    // Every disk touching something (a dense pile): nothing to free, nothing free to wake.
+    if (in_contact == static_cast<std::int64_t>(state_.size())) flight_.follow_list();
+    else flight_.after_step(state_.step);
     return;
   }
   const std::int64_t next = state_.step + 1;
