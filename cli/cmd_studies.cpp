@@ -122,8 +122,6 @@ std::vector<double> values(const po::variables_map& vm, const char* key, const s
   return studies::parse_values(vm[key].as<std::string>(), std::string("--") + key);
 }
 
-}  // namespace
-
 int cmd_restitution(const std::vector<std::string>& args) {
   StudyCommand cmd(
       "granflow restitution [options]\n\nOne collision at a time: a free pair head-on (m_eff = 1/2) and a disk dropped on a "
@@ -237,5 +235,17 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
   const auto r = studies::run_scaling(o);
   return finish("scaling-study", cmd.c, vm, r, studies::scaling_table, studies::scaling_json, studies::scaling_plots);
 }
+
+const Command kStudyCommands[] = {
+    {"accuracy", "error against cost per integrator and dt: granflow accuracy [--full] [--json] [--plots DIR] [--tolerance X]", cmd_accuracy},
+    {"restitution", "study: e_n and contact time vs analytic and the paper: granflow restitution [--json] [--plots DIR]", cmd_restitution},
+    {"regimes", "study: single-particle regimes A/B/C over sin theta: granflow regimes [--sin-theta LIST] [-o DIR]", cmd_regimes},
+    {"phase-diagram", "study: the (sin theta, rho) diagram at L = 20.04: granflow phase-diagram [--quick] [-o DIR]", cmd_phase_diagram},
+    {"scaling-study", "study: clustering onset, l, h, beta, L_c over L: granflow scaling-study [--paper] [-o DIR]", cmd_scaling_study},
+};
+
+}  // namespace
+
+std::span<const Command> study_commands() { return kStudyCommands; }
 
 }  // namespace granflow::cli

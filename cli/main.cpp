@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -12,13 +13,9 @@
 
 namespace {
 
-struct Command {
-  const char* name;
-  const char* summary;
-  int (*run)(const std::vector<std::string>&);
-};
+using granflow::cli::Command;
 
-const Command kCommands[] = {
+const Command kBefore[] = {
     {"run", "run a scene: granflow run [SCENE.ini] [--set section.key=value ...] -o RUN.h5", granflow::cli::cmd_run},
     {"bench", "engine speed in moving-particle-steps per second: granflow bench [--json]", granflow::cli::cmd_bench},
     {"energy", "mean E at chosen times for run files: granflow energy RUN.h5 ... --at 10,100", granflow::cli::cmd_energy},
@@ -28,21 +25,27 @@ const Command kCommands[] = {
 #ifdef GRANFLOW_WITH_ANALYZE
     {"analyze", "summarise runs: granflow analyze RUN.h5 ... [--json] [--plots DIR] [--transient T]", granflow::cli::cmd_analyze},
 #endif
-#ifdef GRANFLOW_WITH_STUDIES
-    {"accuracy", "error against cost per integrator and dt: granflow accuracy [--full] [--json] [--plots DIR] [--tolerance X]", granflow::cli::cmd_accuracy},
-    {"restitution", "study: e_n and contact time vs analytic and the paper: granflow restitution [--json] [--plots DIR]", granflow::cli::cmd_restitution},
-    {"regimes", "study: single-particle regimes A/B/C over sin theta: granflow regimes [--sin-theta LIST] [-o DIR]", granflow::cli::cmd_regimes},
-    {"phase-diagram", "study: the (sin theta, rho) diagram at L = 20.04: granflow phase-diagram [--quick] [-o DIR]", granflow::cli::cmd_phase_diagram},
-    {"scaling-study", "study: clustering onset, l, h, beta, L_c over L: granflow scaling-study [--paper] [-o DIR]", granflow::cli::cmd_scaling_study},
-#endif
+};
+const Command kAfter[] = {
     {"keys", "every scene key with its default and meaning", granflow::cli::cmd_keys},
     {"integrators", "the integrators a scene can choose", granflow::cli::cmd_integrators},
 };
 
+// Every command in the order `granflow help` lists them: the studies' own
+// table (cli/cmd_studies.cpp) between the run tools and the listings.
+std::vector<Command> commands() {
+  std::vector<Command> all(std::begin(kBefore), std::end(kBefore));
+#ifdef GRANFLOW_WITH_STUDIES
+  for (const Command& c : granflow::cli::study_commands()) all.push_back(c);
+#endif
+  all.insert(all.end(), std::begin(kAfter), std::end(kAfter));
+  return all;
+}
+
 void usage(std::FILE* to) {
   std::fprintf(to, "granflow %s: dilute granular flow on a rough slope\n\nusage: granflow COMMAND [options]\n\n",
                granflow::kVersion);
-  for (const auto& c : kCommands) std::fprintf(to, "  %-14s %s\n", c.name, c.summary);
+  for (const auto& c : commands()) std::fprintf(to, "  %-14s %s\n", c.name, c.summary);
   std::fprintf(to, "  %-14s %s\n", "version", "print the version and commit");
   std::fprintf(to, "\n'granflow COMMAND --help' for a command's options.\n");
 }
@@ -65,7 +68,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::vector<std::string> args(argv + 2, argv + argc);
-  for (const auto& c : kCommands) {
+  const std::vector<Command> all = commands();
+  for (const auto& c : all) {
     if (name != c.name) continue;
     try {
       return c.run(args);
@@ -81,7 +85,7 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<std::string> names{"version", "help"};
-  for (const auto& c : kCommands) names.emplace_back(c.name);
+  for (const auto& c : all) names.emplace_back(c.name);
   std::fprintf(stderr, "granflow: unknown command '%s'%s\n\n", name.c_str(), granflow::suggestion(name, names).c_str());
   usage(stderr);
   return 2;
