@@ -40,8 +40,9 @@ int cmd_accuracy(const std::vector<std::string>& args) {
       "unit simulated time and moving-particle-steps per second. docs/accuracy.md has the --full results.\n\nOptions");
   std::string integrators, dts, plots, free_flights;
   double tolerance = 0.0;
-  int seeds = 0;
+  int seeds = 0, jobs = 0;
   double t_flow = 0.0;
+  std::string out_dir;
   opts.add_options()("help,h", "this help")("full", "the long study of docs/accuracy.md (15 to 20 minutes on one core)")(
       "json", "print the results as JSON instead of the table")("plots", po::value(&plots),
                                                                  "write a work-precision diagram (gnuplot) into DIR")(
@@ -52,7 +53,10 @@ int cmd_accuracy(const std::vector<std::string>& args) {
       "comma-separated numerics.free_flight of the points: step, jump (default step)")(
       "dt", po::value(&dts), "time steps: a list as for the studies (default 1e-5,4e-5,1e-4,4e-4,1e-3,2e-3)")(
       "seeds", po::value(&seeds), "seeds of the flow measure (default 4; --full 8)")(
-      "t-flow", po::value(&t_flow), "length of each flow run (default 100; --full 400)")("quiet,q", "no progress output");
+      "t-flow", po::value(&t_flow), "length of each flow run (default 100; --full 400)")(
+      "jobs,j", po::value(&jobs), "worker threads of the error runs (default: every core); the timing is one thread")(
+      "output,o", po::value(&out_dir), "DIR for a file per finished error run (a rerun reuses them)")(
+      "quiet,q", "no progress output");
   const po::variables_map vm = parse_command_line(args, opts);
   if (vm.count("help")) {
     std::cout << opts;
@@ -76,6 +80,10 @@ int cmd_accuracy(const std::vector<std::string>& args) {
     config.tolerance = tolerance;
   }
   const bool quiet = vm.count("quiet") > 0;
+  if (vm.count("jobs") && jobs < 1) throw sim::InputError("--jobs " + std::to_string(jobs) + ": must be at least 1");
+  config.jobs = jobs;
+  config.dir = out_dir;
+  config.quiet = quiet;
   const studies::accuracy::AccuracyReport report = studies::accuracy::run_accuracy(config, [&](const std::string& s) {
     if (!quiet) std::fprintf(stderr, "granflow accuracy: %s\n", s.c_str());
   });

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <thread>
@@ -27,6 +28,8 @@
 #include "libsim/run/run.hpp"
 #include "libsim/scene/scene.hpp"
 #include "studies/common.hpp"
+#include "studies/record.hpp"
+#include "studies/runner.hpp"
 
 namespace granflow::studies::accuracy {
 
@@ -133,35 +136,51 @@ Scene flow_scene(const std::string& integrator, double dt, int seed, double t_en
   return validated(std::move(s));
 }
 
-FlowResult flow(const AccuracyConfig& c, const std::string& integrator, double dt, int seeds, double t_end,
-                const std::string& mode = "step") {
+// One seed of the flow: its time-averaged mean E after t_warm, how it ended
+// (accelerated, stopped, uniform), its wall time, simulated time and work.
+Record flow_seed(const AccuracyConfig& c, const std::string& integrator, double dt, int seed, double t_end,
+                 const std::string& mode) {
+  const Scene scene = flow_scene(integrator, dt, seed, t_end, c, mode);
+  Run run(scene);
+  const auto t0 = std::chrono::steady_clock::now();
+  RunEnd end = RunEnd::failed;
+  try {
+    end = run.run();
+  } catch (const RunFailure&) {
+    end = RunEnd::failed;
+  }
+  Record r;
+  r.set("wall", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  r.set("simulated", run.time());
+  r.set("particle_steps", static_cast<double>(scene.n) * static_cast<double>(run.state().step));
+  r.set("class", end == RunEnd::stopped_above || end == RunEnd::failed ? "accelerated"
+                 : end == RunEnd::stopped_below                        ? "stopped"
+                                                                       : "uniform");
+  double sum = 0.0;
+  int count = 0;
+  const auto& e = run.energy();
+  for (std::size_t k = 0; k < e.size(); ++k)
+    if (e.time[k] >= c.t_warm) {
+      sum += e.mean_E[k];
+      ++count;
+    }
+  r.set("average", count ? sum / count : kNaN);
+  return r;
+}
+
+// The seeds' records (in seed order) into the flow's statistics.
+FlowResult combine_seeds(const std::vector<const Record*>& seeds) {
   FlowResult out;
   std::vector<double> averages;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    const Scene scene = flow_scene(integrator, dt, seed, t_end, c, mode);
-    Run run(scene);
-    const auto t0 = std::chrono::steady_clock::now();
-    RunEnd end = RunEnd::failed;
-    try {
-      end = run.run();
-    } catch (const RunFailure&) {
-      end = RunEnd::failed;
-    }
-    out.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    out.simulated += run.time();
-    out.particle_steps += static_cast<double>(scene.n) * static_cast<double>(run.state().step);
-    if (end == RunEnd::stopped_above || end == RunEnd::failed) ++out.accelerated;
-    else if (end == RunEnd::stopped_below) ++out.stopped;
+  for (const Record* r : seeds) {
+    out.wall += r->real("wall");
+    out.simulated += r->real("simulated");
+    out.particle_steps += r->real("particle_steps");
+    const std::string& k = r->text("class");
+    if (k == "accelerated") ++out.accelerated;
+    else if (k == "stopped") ++out.stopped;
     else ++out.uniform;
-    double sum = 0.0;
-    int count = 0;
-    const auto& e = run.energy();
-    for (std::size_t k = 0; k < e.size(); ++k)
-      if (e.time[k] >= c.t_warm) {
-        sum += e.mean_E[k];
-        ++count;
-      }
-    averages.push_back(count ? sum / count : kNaN);
+    averages.push_back(r->real("average"));
   }
   double m = 0.0;
   for (double a : averages) m += a;
@@ -391,16 +410,39 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
   r.en_pair_analytic = contact::analytic_collision(coeff, 0.5).e_n;
   r.en_base_analytic = contact::analytic_collision(coeff, 1.0).e_n;
 
-  if (c.single) {
-    say("reference: one disk on the slope, " + c.ref_integrator + " at dt = " + text(c.dt_ref_single));
-    r.ref = single_disk(c, c.ref_integrator, c.dt_ref_single);
-  }
-  if (c.flow) {
-    say("reference: uniform flow, " + std::to_string(c.seeds) + " seeds to t = " + text(c.t_flow) + ", " +
-        c.ref_integrator + " at dt = " + text(c.dt_ref_flow));
-    r.ref_flow = flow(c, c.ref_integrator, c.dt_ref_flow, c.seeds, c.t_flow);
-  }
-
+  // The error runs: one task each (a pair and a base collision over the touch
+  // phases, the single disk, each seed of the flow), references first, on the
+  // ensemble runner; each is a pure function of its task, so any --jobs gives
+  // the same bits.
+  struct Job {
+    enum Kind { en, single, flow_seed } kind;
+    std::string integrator;
+    double dt;
+    std::string mode;
+    int seed;
+  };
+  std::vector<Job> jobs;
+  std::vector<Task> tasks;
+  std::map<std::string, std::size_t> index;
+  const std::string settings = "phases " + std::to_string(c.phases) + "; single " + text(c.sin_theta_single) + " " +
+                               text(c.t_single) + " " + text(c.x_single) + " " + text(c.y_single) + " " +
+                               text(c.u_single) + "; flow " + text(c.t_flow) + " " + text(c.t_warm) + " " +
+                               text(c.sample_every);
+  auto add = [&](const Job& j, const std::string& id) {
+    static const char* kinds[] = {"en", "single", "flow"};
+    index[id] = tasks.size();
+    tasks.push_back({id, std::string("accuracy ") + kinds[j.kind] + "; " + j.integrator + " dt " + text(j.dt) + " " +
+                             j.mode + " seed " + std::to_string(j.seed) + "; " + settings});
+    jobs.push_back(j);
+  };
+  auto point_id = [](const std::string& name, double dt, const std::string& mode) {
+    return name + "_dt" + text(dt) + "_" + mode;
+  };
+  if (c.single) add({Job::single, c.ref_integrator, c.dt_ref_single, "step", 0}, "ref_single");
+  if (c.flow)
+    for (int seed = 1; seed <= c.seeds; ++seed)
+      add({Job::flow_seed, c.ref_integrator, c.dt_ref_flow, "step", seed}, "ref_flow_s" + std::to_string(seed));
+  std::vector<Point> points;
   for (const auto& name : c.integrators) {
     for (double dt : c.dts) {
      for (const auto& mode : c.free_flights) {
@@ -412,34 +454,86 @@ AccuracyReport run_accuracy(const AccuracyConfig& c, const std::function<void(co
       // Refused by check_dt() (the flow scene has every contact mode): not run.
       const Scene probe = validated(base_scene(name, dt, "step"));
       p.stable = check_dt(probe).verdict != DtVerdict::unstable;
-      if (!p.stable) {
-        say(name + " dt = " + text(dt) + ": beyond the stability bound, not run");
-        r.points.push_back(p);
-        continue;
-      }
-      say(name + " dt = " + text(dt) + (mode == "step" ? "" : ", free flight " + mode));
-      if (c.restitution) {
-        p.en_pair = phase_averaged_e_n(name, dt, c.phases, false, mode);
-        p.en_base = phase_averaged_e_n(name, dt, c.phases, true, mode);
-        p.error[kEnPair] = std::abs(p.en_pair - r.en_pair_analytic) / r.en_pair_analytic;
-        p.error[kEnBase] = std::abs(p.en_base - r.en_base_analytic) / r.en_base_analytic;
-      }
-      if (c.single) {
-        const SingleEnd e = single_disk(c, name, dt, mode);
-        p.error[kPosition] = std::hypot(e.x - r.ref.x, e.y - r.ref.y) / r.ref.travel;
-        p.error[kVelocity] = std::abs(e.speed - r.ref.speed) / r.ref.speed;
-        p.error[kEnergy] = std::abs(e.E - r.ref.E) / r.ref.E;
-      }
-      if (c.flow) {
-        p.flow = flow(c, name, dt, c.seeds, c.t_flow, mode);
-        p.error[kMeanE] = std::abs(p.flow.mean_E - r.ref_flow.mean_E) / r.ref_flow.mean_E;
-        p.noise_mean_E = 2.0 * std::hypot(p.flow.se, r.ref_flow.se) / r.ref_flow.mean_E;
-        p.class_changed = p.flow.uniform != r.ref_flow.uniform || p.flow.accelerated != r.ref_flow.accelerated ||
-                          p.flow.stopped != r.ref_flow.stopped;
-      }
-      r.points.push_back(p);
+      points.push_back(p);
+      if (!p.stable) continue;
+      const std::string id = point_id(name, dt, mode);
+      if (c.restitution) add({Job::en, name, dt, mode, 0}, id + "_en");
+      if (c.single) add({Job::single, name, dt, mode, 0}, id + "_single");
+      if (c.flow)
+        for (int seed = 1; seed <= c.seeds; ++seed)
+          add({Job::flow_seed, name, dt, mode, seed}, id + "_flow_s" + std::to_string(seed));
      }
     }
+  }
+  say("references (one disk " + c.ref_integrator + " at dt = " + text(c.dt_ref_single) + "; uniform flow, " +
+      std::to_string(c.seeds) + " seeds to t = " + text(c.t_flow) + " at dt = " + text(c.dt_ref_flow) + ") and " +
+      std::to_string(tasks.size()) + " error runs on the ensemble runner");
+  RunnerOptions ro;
+  ro.label = "accuracy";
+  ro.jobs = c.jobs;
+  ro.dir = c.dir;
+  ro.quiet = c.quiet;
+  const EnsembleOutcome outcome = run_ensemble(
+      tasks,
+      [&](std::size_t i) {
+        const Job& j = jobs[i];
+        Record rec;
+        if (j.kind == Job::en) {
+          rec.set("en_pair", phase_averaged_e_n(j.integrator, j.dt, c.phases, false, j.mode));
+          rec.set("en_base", phase_averaged_e_n(j.integrator, j.dt, c.phases, true, j.mode));
+        } else if (j.kind == Job::single) {
+          const SingleEnd e = single_disk(c, j.integrator, j.dt, j.mode);
+          rec.set("x", e.x);
+          rec.set("y", e.y);
+          rec.set("speed", e.speed);
+          rec.set("E", e.E);
+          rec.set("travel", e.travel);
+        } else {
+          rec = flow_seed(c, j.integrator, j.dt, j.seed, c.t_flow, j.mode);
+        }
+        return rec;
+      },
+      ro);
+  const auto& results = outcome.results;
+  auto single_of = [&](const std::string& id) {
+    const Record& rec = results[index.at(id)];
+    return SingleEnd{rec.real("x"), rec.real("y"), rec.real("speed"), rec.real("E"), rec.real("travel")};
+  };
+  auto flow_of = [&](const std::string& prefix) {
+    std::vector<const Record*> seeds;
+    for (int seed = 1; seed <= c.seeds; ++seed) seeds.push_back(&results[index.at(prefix + std::to_string(seed))]);
+    return combine_seeds(seeds);
+  };
+  if (c.single) r.ref = single_of("ref_single");
+  if (c.flow) r.ref_flow = flow_of("ref_flow_s");
+  for (Point& p : points) {
+    if (!p.stable) {
+      say(p.integrator + " dt = " + text(p.dt) + ": beyond the stability bound, not run");
+      r.points.push_back(p);
+      continue;
+    }
+    const std::string id = point_id(p.integrator, p.dt, p.free_flight);
+    if (c.restitution) {
+      const Record& rec = results[index.at(id + "_en")];
+      p.en_pair = rec.real("en_pair");
+      p.en_base = rec.real("en_base");
+      p.error[kEnPair] = std::abs(p.en_pair - r.en_pair_analytic) / r.en_pair_analytic;
+      p.error[kEnBase] = std::abs(p.en_base - r.en_base_analytic) / r.en_base_analytic;
+    }
+    if (c.single) {
+      const SingleEnd e = single_of(id + "_single");
+      p.error[kPosition] = std::hypot(e.x - r.ref.x, e.y - r.ref.y) / r.ref.travel;
+      p.error[kVelocity] = std::abs(e.speed - r.ref.speed) / r.ref.speed;
+      p.error[kEnergy] = std::abs(e.E - r.ref.E) / r.ref.E;
+    }
+    if (c.flow) {
+      p.flow = flow_of(id + "_flow_s");
+      p.error[kMeanE] = std::abs(p.flow.mean_E - r.ref_flow.mean_E) / r.ref_flow.mean_E;
+      p.noise_mean_E = 2.0 * std::hypot(p.flow.se, r.ref_flow.se) / r.ref_flow.mean_E;
+      p.class_changed = p.flow.uniform != r.ref_flow.uniform || p.flow.accelerated != r.ref_flow.accelerated ||
+                        p.flow.stopped != r.ref_flow.stopped;
+    }
+    r.points.push_back(p);
   }
   say("timing every point on the flow scene (" + std::to_string(c.timing_repeats) + " interleaved windows of " +
       std::to_string(c.timing_steps) + " steps each)");

@@ -57,6 +57,13 @@ struct AccuracyConfig {
   int timing_repeats = 7;
   double timing_warmup = 2.0;
   double tolerance = 0.0;  // > 0: recommend the cheapest point meeting it
+  // The error runs go through the studies' ensemble runner (studies/runner.hpp):
+  // worker threads (0: every core), a DIR for a file per finished run (a rerun
+  // reuses them; empty: none), progress on stderr unless quiet. The timed
+  // windows stay in this thread, after them, interleaved.
+  int jobs = 0;
+  std::string dir;
+  bool quiet = true;
 };
 
 // The short default, and the --full one documented in docs/accuracy.md.

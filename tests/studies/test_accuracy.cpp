@@ -1,6 +1,9 @@
 // The accuracy study on a tiny configuration, and the rules it decides by.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -85,6 +88,37 @@ TEST(Accuracy, JumpPointsEvaluateFewerForcesWithTheSameContacts) {
   EXPECT_NEAR(jump.en_pair, step.en_pair, 1e-12);
   EXPECT_NEAR(jump.en_base, step.en_base, 1e-12);
   EXPECT_NEAR(jump.error[kPosition], step.error[kPosition], 1e-8);
+}
+
+// The error runs go through the ensemble runner: one thread or two give the
+// same bits, and a rerun on the same DIR reuses every run's file.
+TEST(Accuracy, TheErrorRunsAreRunnerTasksWithTheSameBitsOnAnyJobs) {
+  studies::accuracy::AccuracyConfig c = tiny();
+  c.integrators = {"gear3", "verlet"};
+  c.dts = {2e-4, 8e-4};
+  c.tolerance = 0.0;
+  const auto dir = std::filesystem::temp_directory_path() / ("granflow-acc-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  c.jobs = 1;
+  const auto one = studies::accuracy::run_accuracy(c);
+  c.jobs = 2;
+  c.dir = dir.string();
+  const auto two = studies::accuracy::run_accuracy(c);
+  // 1 reference disk + 2 reference seeds + 4 points x (e_n, disk, 2 seeds).
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "tasks")) files += e.path().extension() == ".txt";
+  EXPECT_EQ(files, 3u + 4u * 4u);
+  const auto again = studies::accuracy::run_accuracy(c);  // read back from DIR
+  ASSERT_EQ(one.points.size(), two.points.size());
+  for (std::size_t k = 0; k < one.points.size(); ++k)
+    for (int m = 0; m < studies::accuracy::kMeasureCount; ++m) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(one.points[k].error[m]), std::bit_cast<std::uint64_t>(two.points[k].error[m]))
+          << k << " " << m;
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(one.points[k].error[m]), std::bit_cast<std::uint64_t>(again.points[k].error[m]))
+          << k << " " << m;
+    }
+  EXPECT_EQ(one.ref_flow.mean_E, again.ref_flow.mean_E);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Accuracy, RestitutionErrorIsFirstOrderForEveryIntegrator) {
