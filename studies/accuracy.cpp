@@ -136,13 +136,13 @@ Scene flow_scene(const std::string& integrator, double dt, int seed, double t_en
   return validated(std::move(s));
 }
 
-// One seed of the flow: its time-averaged mean E after t_warm, how it ended
-// (accelerated, stopped, uniform), its wall time, simulated time and work.
+// One seed of the flow: its time-averaged mean E after t_warm and how it ended
+// (accelerated, stopped, uniform). Nothing timed: a task's record depends on
+// the task alone (the cost is timed apart, time_points).
 Record flow_seed(const AccuracyConfig& c, const std::string& integrator, double dt, int seed, double t_end,
                  const std::string& mode) {
   const Scene scene = flow_scene(integrator, dt, seed, t_end, c, mode);
   Run run(scene);
-  const auto t0 = std::chrono::steady_clock::now();
   RunEnd end = RunEnd::failed;
   try {
     end = run.run();
@@ -150,9 +150,6 @@ Record flow_seed(const AccuracyConfig& c, const std::string& integrator, double 
     end = RunEnd::failed;
   }
   Record r;
-  r.set("wall", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  r.set("simulated", run.time());
-  r.set("particle_steps", static_cast<double>(scene.n) * static_cast<double>(run.state().step));
   r.set("class", end == RunEnd::stopped_above || end == RunEnd::failed ? "accelerated"
                  : end == RunEnd::stopped_below                        ? "stopped"
                                                                        : "uniform");
@@ -173,9 +170,6 @@ FlowResult combine_seeds(const std::vector<const Record*>& seeds) {
   FlowResult out;
   std::vector<double> averages;
   for (const Record* r : seeds) {
-    out.wall += r->real("wall");
-    out.simulated += r->real("simulated");
-    out.particle_steps += r->real("particle_steps");
     const std::string& k = r->text("class");
     if (k == "accelerated") ++out.accelerated;
     else if (k == "stopped") ++out.stopped;

@@ -76,8 +76,6 @@ inline constexpr int kMeasureCount = 6;
 struct FlowResult {
   double mean_E = 0.0, se = 0.0;  // mean over seeds of the time-averaged mean E, its standard error
   int accelerated = 0, uniform = 0, stopped = 0;  // class of each run
-  double wall = 0.0, simulated = 0.0;  // seconds, and simulated time summed over seeds
-  double particle_steps = 0.0;
   std::string classes() const;
 };
 

@@ -65,6 +65,12 @@ std::vector<ForceTerm*> contact_terms(Run& run) {
   return out;
 }
 
+// The pair list's frame (its drift and the step it was set): a fixed number of
+// values among the per-disk flight/ arrays; 0 for any other name.
+std::size_t frame_values(const std::string& name) {
+  return name == "flight/frame" ? 2 : name == "flight/frame_step" ? 1 : 0;
+}
+
 // The engine indexes the restored arrays without checks, so a damaged or crafted
 // checkpoint is refused here rather than found out by a step reading past an
 // array. What a checkpoint written by write_checkpoint always satisfies, by the
@@ -85,15 +91,13 @@ void check_restored(Run& run) {
       refuse(name, "holds " + std::to_string(size[name]) + " values where " + std::to_string(want) + " belong");
   };
   for (const auto& [name, k] : size) {
-    const bool frame = name == "flight/frame" || name == "flight/frame_step";  // the list's drift, not per disk
-    if (name.starts_with("state/") || name.starts_with("integrator/") || (name.starts_with("flight/") && !frame))
+    if (const std::size_t k = frame_values(name)) expect(name, k);
+    else if (name.starts_with("state/") || name.starts_with("integrator/") || name.starts_with("flight/"))
       expect(name, n);
     if (name.starts_with("base/")) expect(name, 2 * n);  // two contact slots per disk
   }
   expect("pairs/x_ref", n);
   expect("pairs/y_ref", n);
-  expect("flight/frame", 2);
-  expect("flight/frame_step", 1);
   if (index.count("pairs/row_start")) {  // rows of neighbours j > i, each i's under row_start[i] .. row_start[i + 1]
     const auto& start = *index["pairs/row_start"];
     const auto& nbr = *index["pairs/neighbour"];
@@ -135,8 +139,7 @@ void check_restored(Run& run) {
 // requires the exact sizes.
 std::uint64_t most_values(const std::string& name, const Scene& sc) {
   const RecordBounds b = record_bounds(sc);
-  if (name == "flight/frame") return 2;
-  if (name == "flight/frame_step") return 1;
+  if (const std::size_t k = frame_values(name)) return k;
   if (name.starts_with("state/") || name.starts_with("integrator/") || name.starts_with("flight/") ||
       name == "pairs/x_ref" || name == "pairs/y_ref")
     return b.n;

@@ -2,18 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
-#include "libsim/run/flight_bounds.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/units.hpp"
-
-#include <string>
+#include "libsim/run/flight_bounds.hpp"
 
 namespace granflow::sim {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double wrap_dx(double dx, double L) {
   dx = dx > 0.5 * L ? dx - L : dx;
@@ -61,11 +58,18 @@ void FreeFlight::set_frame(double ux, double uy, std::int64_t s) {
   frame_step_.assign({s});
 }
 
+void FreeFlight::frame_shift(std::int64_t s, double& sx, double& sy) const {
+  const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
+  sx = fold_dx(frame_u_[0] * tau, setup_.L);
+  sy = frame_u_[1] * tau;
+}
+
 [[gnu::always_inline]] inline void FreeFlight::displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const {
   // x - x_ref lies in (-L, L) and the folded drift in [-L/2, L/2]: one wrap each way.
-  const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
-  ex = wrap_dx(x - list_->x_ref()[i] - fold_dx(frame_u_[0] * tau, setup_.L), setup_.L);
-  ey = y - list_->y_ref()[i] - frame_u_[1] * tau;
+  double sx, sy;
+  frame_shift(s, sx, sy);
+  ex = wrap_dx(x - list_->x_ref()[i] - sx, setup_.L);
+  ey = y - list_->y_ref()[i] - sy;
 }
 
 void FreeFlight::restore() {
@@ -196,8 +200,8 @@ bool FreeFlight::list_due() const {
   if (!list_) return false;
   if (list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return true;
   const double ux = frame_u_[0], uy = frame_u_[1], L = setup_.L;
-  const double tau = static_cast<double>(state_->step - frame_step_[0]) * setup_.dt;
-  const double shift_x = fold_dx(ux * tau, L), shift_y = uy * tau;  // displacement() hoisted
+  double shift_x, shift_y;  // displacement(), its frame shift out of the loop
+  frame_shift(state_->step, shift_x, shift_y);
   const double *x = state_->x.data(), *y = state_->y.data(), *vx = state_->vx.data(), *vy = state_->vy.data();
   const double *xr = list_->x_ref().data(), *yr = list_->y_ref().data();
   for (std::uint32_t i : active_) {
@@ -375,11 +379,12 @@ bool FreeFlight::can_try(std::size_t i, std::int64_t s) const {
 }
 
 void FreeFlight::try_free(std::size_t i, std::int64_t s) {
-  if (s < retry_[i]) return;
   bool blocked = false;
   const std::int64_t w = horizon(i, s, blocked);
-  if (blocked || w - s < kMinHorizon) retry_[i] = s + kRetryAfter;
-  if (blocked || w - s < kMinHorizon) return;
+  if (blocked || w - s < kMinHorizon) {
+    retry_[i] = s + kRetryAfter;
+    return;
+  }
   integrator_->enter_free_flight(i);
   free_[i] = 1;
   since_[i] = s;

@@ -126,6 +126,7 @@ class FreeFlight {
   void own_limit(std::size_t i, std::int64_t s);
   // Disk i is active, touched nothing this step, is due a try and flies freely.
   bool can_try(std::size_t i, std::int64_t s) const;
+  // Frees disk i (can_try(i, s) holds) if nothing can reach it for kMinHorizon steps.
   void try_free(std::size_t i, std::int64_t s);
   void set_wake(std::size_t i, std::int64_t w, WakeCause why);
   // Brings the queue's top to a due event of a free disk; false if none is left.
@@ -137,6 +138,8 @@ class FreeFlight {
   // common to all disks keeps that true (pair distances change only by the
   // disks' displacements relative to one another).
   void set_frame(double ux, double uy, std::int64_t s);
+  // The frame's displacement at step s (x folded into [-L/2, L/2]).
+  void frame_shift(std::int64_t s, double& sx, double& sy) const;
   void displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const;
   void rebuild_adjacency();
   void rebuild_active();
