@@ -69,6 +69,8 @@ const std::vector<FlightScene>& flight_scenes() {
        20.0, 2000000},
       {"regime_C", "n 1, sin theta 0.3, u0 3: accelerating", {"scene.n=1", "scene.sin_theta=0.3", "initial.u0=3"}, 20.0,
        2000000},
+      {"dense_flow", "n 25 on L 20.04, sin theta 0.35: the phase diagram's dense uniform flow (rho 1.25)",
+       {"scene.n=25", "scene.sin_theta=0.35"}, 300.0, 200000},
       {"dense_pile", "n 25 at rho 5 on L 5.01, sin theta 0: all in contact",
        {"scene.n_s=5", "scene.rho=5", "scene.alpha=10", "scene.sin_theta=0"}, 40.0, 200000},
   };
@@ -103,11 +105,12 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
       std::printf("  \"%s\": {\"n\": %lld, \"warmup_time\": %g, \"steps_per_repeat\": %lld, "
                   "\"step_cpu_rate\": %.6g, \"jump_cpu_rate\": %.6g, \"speedup_cpu\": %.4g, "
                   "\"stepped_share\": %.4g, \"contact_share\": %.4g, \"events_per_time\": %.6g, "
-                  "\"list_builds_per_time\": %.6g, \"wakes_per_time\": {",
+                  "\"list_builds_per_time\": %.6g, \"step_contacts_per_disk_step\": %.6g, "
+                  "\"jump_contacts_per_disk_step\": %.6g, \"wakes_per_time\": {",
                   a.scene.c_str(), static_cast<long long>(a.n), a.warmup_time,
                   static_cast<long long>(a.steps_per_repeat), a.cpu_median(), b.cpu_median(),
                   b.cpu_median() / a.cpu_median(), b.stepped_share, b.contact_share, b.events_per_time,
-                  b.list_builds_per_time);
+                  b.list_builds_per_time, a.contacts_per_disk_step, b.contacts_per_disk_step);
       for (std::size_t c = 0; c < b.wakes_by_per_time.size(); ++c)
         std::printf("%s\"%s\": %.6g", c ? ", " : "", sim::kWakeCauseNames[c], b.wakes_by_per_time[c]);
       std::printf("}}%s\n", r + 1 < rows.size() ? "," : "");
@@ -117,15 +120,18 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
   }
   std::printf("granflow %s (%s), one core, median of %d interleaved windows per mode\n\n", kVersion, kGitCommit,
               repeats);
-  std::printf("%-12s %5s %8s %12s %12s %8s %9s %9s %11s\n", "scene", "n", "from t", "step mps/s", "jump mps/s",
-              "jump/step", "stepped", "contact", "events/t");
+  std::printf("%-12s %5s %8s %12s %12s %8s %9s %9s %11s %9s %9s\n", "scene", "n", "from t", "step mps/s",
+              "jump mps/s", "jump/step", "stepped", "contact", "events/t", "c/ds step", "c/ds jump");
   for (const auto& [a, b] : rows)
-    std::printf("%-12s %5lld %8g %12.3e %12.3e %8.2f %8.2f%% %8.2f%% %11.4g\n", a.scene.c_str(),
+    std::printf("%-12s %5lld %8g %12.3e %12.3e %8.2f %8.2f%% %8.2f%% %11.4g %9.4f %9.4f\n", a.scene.c_str(),
                 static_cast<long long>(a.n), a.warmup_time, a.cpu_median(), b.cpu_median(),
-                b.cpu_median() / a.cpu_median(), 100.0 * b.stepped_share, 100.0 * b.contact_share, b.events_per_time);
+                b.cpu_median() / a.cpu_median(), 100.0 * b.stepped_share, 100.0 * b.contact_share, b.events_per_time,
+                a.contacts_per_disk_step, b.contacts_per_disk_step);
   std::printf("\nmps/s: moving-particle-steps (disks x steps) per second of the benchmark thread's CPU time.\n"
               "stepped: disk-steps integrated by stepping with jumps on; contact: of those, in contact;\n"
-              "events/t: disks freed or woken per unit of simulated time.\n");
+              "events/t: disks freed or woken per unit of simulated time;\n"
+              "c/ds: contacts (base and pairs) per disk-step in each mode's windows: the two modes' runs part\n"
+              "ways (the flow is chaotic), and where these differ the windows differ in physics, not only in cost.\n");
   // Where flights end: which bound wakes the disks, per unit of simulated time.
   std::printf("\nwakes per unit time, by what ended the flight; list: the schedule's pair-list rebuilds\n%-12s", "scene");
   for (const char* name : sim::kWakeCauseNames) std::printf(" %11s", name);

@@ -42,6 +42,7 @@ void FreeFlight::reset() {
   cause_of_.assign(n, 0);
   own_wake_.assign(n, kNever);
   own_cause_.assign(n, WakeCause::base);
+  guard_.assign(n, Guard{});
   n_free_ = 0;
   queue_ = {};
   full_rebuild_ = true;
@@ -77,6 +78,7 @@ void FreeFlight::restore() {
   if (retry_.size() != n) retry_.assign(n, 0);
   own_wake_.assign(n, kNever);
   own_cause_.assign(n, WakeCause::base);
+  guard_.assign(n, Guard{});
   const std::int64_t now = state_->step;
   for (std::size_t i = 0; i < n; ++i) {  // a damaged checkpoint must not send a disk back in time
     if (free_[i] != 0 && free_[i] != 1)
@@ -146,6 +148,7 @@ void FreeFlight::rebuild_adjacency() {
   const auto& row = list_->row_start();
   const auto& nbr = list_->neighbour();
   adj_start_.assign(n + 1, 0);
+  guard_.assign(n, Guard{});  // new neighbours
   if (row.size() != n + 1) return;
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
@@ -237,10 +240,13 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i]) wake_[i] = kNever;
   defer_queue_ = true;
+  // Each pair of free disks is solved once, in the pass of its lower index,
+  // unless that pass ended blocked (its limits were not applied).
+  pass_done_.assign(free_.size(), 0);
   for (std::size_t i = 0; i < free_.size(); ++i) {
     if (!free_[i]) continue;
     bool blocked = false;
-    const std::int64_t w = horizon(i, s, blocked);
+    const std::int64_t w = horizon(i, s, blocked, &view, &pass_done_);
     if (blocked || w <= s) {  // due now: woken below with the others
       set_wake(i, s, WakeCause::rebuild);
       continue;
@@ -248,6 +254,7 @@ void FreeFlight::rebuild_list(std::int64_t s) {
     set_wake(i, w, cause_);
     for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2)
       set_wake(scratch_[k], s + scratch_[k + 1], WakeCause::free_pair);
+    pass_done_[i] = 1;
   }
   defer_queue_ = false;
   for (std::size_t i = 0; i < free_.size(); ++i)
@@ -296,15 +303,23 @@ void FreeFlight::own_limit(std::size_t i, std::int64_t s) {
   own_wake_[i] = k_own >= kNever ? kNever : s + k_own;
 }
 
-std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
+std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked, const State* at,
+                                 const std::vector<std::uint8_t>* done) {
   // The last step up to which disk i, flying freely from step s, touches
   // nothing and needs nothing; pair limits with free neighbours go to scratch_
   // as (j, steps) for the caller to apply to j as well.
   scratch_.clear();
   blocked = false;
   const double dt = setup_.dt, g_x = setup_.g[0], g_y = setup_.g[1];
+  const auto where = [&](std::size_t k, double& xk, double& yk, double& vxk, double& vyk) {
+    if (!at) return kinematics(k, s, xk, yk, vxk, vyk);
+    xk = at->x[k];  // fill_view: the same expression as kinematics
+    yk = at->y[k];
+    vxk = at->vx[k];
+    vyk = at->vy[k];
+  };
   double x, y, vx, vy;
-  kinematics(i, s, x, y, vx, vy);
+  where(i, x, y, vx, vy);
   const bool listed = list_ && !adj_start_.empty();
   const double L = setup_.L, speed = std::sqrt(vx * vx + vy * vy);
   // Neighbours first: an active one close by blocks the flight, and that is
@@ -314,8 +329,11 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
     const double reach2 = (kDiameter + 1e-6) * (kDiameter + 1e-6);
     for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) {
       const std::uint32_t j = adj_[e];
+      // Its pass limited this pair for both: it was free, not blocked and
+      // every pair limit of it at least a step, so this one changes nothing here.
+      if (done && (*done)[j]) continue;
       double xj, yj, vxj, vyj;
-      kinematics(j, s, xj, yj, vxj, vyj);
+      where(j, xj, yj, vxj, vyj);
       const double rx = wrap_dx(xj - x, L), ry = yj - y;
       if (!free_[j]) {
         const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
@@ -394,6 +412,8 @@ void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   ++n_free_;
   active_dirty_ = true;
   ++counters_.frees;
+  if (!adj_start_.empty())  // a new free neighbour for each of its neighbours
+    for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) guard_[adj_[e]].step = -1;
   for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) {
     const std::uint32_t j = scratch_[k];
     if (free_[j]) set_wake(j, s + scratch_[k + 1], WakeCause::free_pair);
@@ -408,6 +428,7 @@ void FreeFlight::wake(std::size_t i, std::int64_t s, WakeCause why) {
   is_active_[i] = 1;
   --n_free_;
   woken_.push_back(static_cast<std::uint32_t>(i));
+  guard_[i].step = -1;
   active_dirty_ = true;
   ++counters_.wakes;
 }
@@ -453,6 +474,66 @@ void FreeFlight::follow_list() {
   }
 }
 
+[[gnu::always_inline]] inline bool FreeFlight::guard_holds(std::uint32_t a, std::int64_t s) const {
+  const Guard& g = guard_[a];
+  if (g.step < 0) return false;
+  // Every free neighbour j: |r_aj| >= d + clearance - |dr_a| - |dr_j|, with
+  // |dr_j| <= |v_j|_1 tau + |g|_1 tau^2 / 2 on its parabola, and its reach in
+  // check_free_neighbours uses |v_j|_1 <= v1 + |g|_1 tau. If what is left
+  // exceeds that reach for the largest |v_j|_1, the check would wake nothing.
+  const double dt = setup_.dt, m_a = margin(a, 0.0), per_speed = 4.0 * dt;
+  const double tau = static_cast<double>(s - g.step) * dt;
+  const double g1 = std::abs(setup_.g[0]) + std::abs(setup_.g[1]);
+  const double left = g.clearance - (g.v1 + 0.5 * g1 * tau) * tau - m_a - per_speed * (g.v1 + g1 * tau);
+  const double dx = wrap_dx(state_->x[a] - g.x, setup_.L), dy = state_->y[a] - g.y;
+  return left > 0.0 && dx * dx + dy * dy < (1.0 - 1e-9) * left * left;
+}
+
+void FreeFlight::check_free_neighbours(std::uint32_t a, std::int64_t s) {
+  const double L = setup_.L, dt = setup_.dt;
+  const double xa = state_->x[a], ya = state_->y[a];
+  const double m_a = margin(a, 0.0), per_speed = 4.0 * dt;
+  Guard& g = guard_[a];
+  double least_r2 = std::numeric_limits<double>::infinity(), v1_most = 0.0;
+  for (std::uint32_t e = adj_start_[a]; e < adj_start_[a + 1]; ++e) {
+    const std::uint32_t j = adj_[e];
+    if (!free_[j]) continue;
+    double xj, yj, vxj, vyj;
+    kinematics(j, s, xj, yj, vxj, vyj);
+    const double rx = wrap_dx(xj - xa, L), ry = yj - ya, r2 = rx * rx + ry * ry;
+    const double v1 = std::abs(vxj) + std::abs(vyj);  // |v|_1 >= |v|
+    const double reach = kDiameter + m_a + per_speed * v1;
+    if (r2 < reach * reach) {
+      wake(j, s, WakeCause::near_active);
+      continue;
+    }
+    least_r2 = std::min(least_r2, r2);
+    v1_most = std::max(v1_most, v1);
+  }
+  g = {s, xa, ya, std::sqrt(least_r2) - kDiameter, v1_most};  // wake() above cleared only the woken disks' guards
+}
+
+FreeFlight::GuardAudit FreeFlight::audit_guards() const {
+  GuardAudit out;
+  if (!list_ || adj_start_.empty()) return out;
+  const std::int64_t s = state_->step;
+  for (std::uint32_t a : active_) {
+    if (!is_active_[a] || !guard_holds(a, s)) continue;
+    ++out.held;
+    const double m_a = margin(a, 0.0);
+    for (std::uint32_t e = adj_start_[a]; e < adj_start_[a + 1]; ++e) {
+      const std::uint32_t j = adj_[e];
+      if (!free_[j]) continue;
+      double xj, yj, vxj, vyj;
+      kinematics(j, s, xj, yj, vxj, vyj);
+      const double rx = wrap_dx(xj - state_->x[a], setup_.L), ry = yj - state_->y[a];
+      const double reach = kDiameter + m_a + 4.0 * setup_.dt * (std::abs(vxj) + std::abs(vyj));
+      out.missed += rx * rx + ry * ry < reach * reach;
+    }
+  }
+  return out;
+}
+
 void FreeFlight::after_step(std::int64_t s) {
   // 1. The pair list, with every disk where it is now. With every disk active
   // the pair term keeps it by its own rule (skin/2); only the neighbour table
@@ -463,29 +544,26 @@ void FreeFlight::after_step(std::int64_t s) {
     rebuild_list(s);
   }
   // 2. Free disks an active one comes near.
-  if (n_free_ > 0 && list_ && !adj_start_.empty()) {
-    const double L = setup_.L;
-    for (std::uint32_t a : active_) {
-      if (!is_active_[a]) continue;
-      const double xa = state_->x[a], ya = state_->y[a];
-      const double m_a = margin(a, 0.0), per_speed = 4.0 * setup_.dt;
-      for (std::uint32_t e = adj_start_[a]; e < adj_start_[a + 1]; ++e) {
-        const std::uint32_t j = adj_[e];
-        if (!free_[j]) continue;
-        double xj, yj, vxj, vyj;
-        kinematics(j, s, xj, yj, vxj, vyj);
-        const double rx = wrap_dx(xj - xa, L), ry = yj - ya;
-        const double reach = kDiameter + m_a + per_speed * (std::abs(vxj) + std::abs(vyj));  // |v|_1 >= |v|
-        if (rx * rx + ry * ry < reach * reach) wake(j, s, WakeCause::near_active);
-      }
-    }
-  }
+  if (n_free_ > 0 && list_ && !adj_start_.empty())
+    for (std::uint32_t a : active_)
+      if (is_active_[a] && !guard_holds(a, s)) check_free_neighbours(a, s);
   // 3. Wakes that are due.
   wake_due(s);
   // 4. Active disks that can fly.
   for (std::uint32_t i : active_)
     if (can_try(i, s)) try_free(i, s);
   if (active_dirty_) rebuild_active();
+  // 5. A dense flow is cheaper stepped whole.
+  const std::size_t n = free_.size();
+  if (n_free_ > 0 && n >= kDenseMin && 3 * active_.size() > n) step_all_for_a_while(s);
+}
+
+void FreeFlight::step_all_for_a_while(std::int64_t s) {
+  for (std::size_t i = 0; i < free_.size(); ++i)
+    if (free_[i]) wake(i, s, WakeCause::dense);
+  const std::int64_t next = (s / kDenseSteps + 1) * kDenseSteps;
+  for (auto& r : retry_) r = std::max(r, next);
+  rebuild_active();
 }
 
 }  // namespace granflow::sim

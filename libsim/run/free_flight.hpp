@@ -50,9 +50,11 @@ enum class WakeCause : std::uint8_t {
   free_pair,    // could touch another free disk
   near_active,  // an active disk came within the margin
   rebuild,      // nothing free left after a rebuild of the pair list
+  dense,        // most disks active: every disk is stepped for a while (FreeFlight::kDenseSteps)
   count
 };
-inline constexpr const char* kWakeCauseNames[] = {"base", "half_box", "list", "free_pair", "near_active", "rebuild"};
+inline constexpr const char* kWakeCauseNames[] = {"base",        "half_box", "list", "free_pair",
+                                                  "near_active", "rebuild",  "dense"};
 static_assert(std::size(kWakeCauseNames) == static_cast<std::size_t>(WakeCause::count));
 
 struct FlightCounters {
@@ -69,6 +71,15 @@ class FreeFlight {
   static constexpr std::int64_t kMinHorizon = 16;  // freeing costs about as much as this many steps
   static constexpr std::int64_t kRetryAfter = 8;   // a disk that could not be freed is tried again this many steps on
   static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max() / 4;
+  // A dense flow: when more than half the disks are active, the schedule costs
+  // more than it saves (an active disk is stepped through index lists, checked
+  // against its free neighbours and tried again and again, where stepping every
+  // disk runs in vectorised loops). Every disk is then woken and none is tried
+  // before the next multiple of kDenseSteps, which retry_ holds: no state of
+  // its own to checkpoint. kDenseMin: below this many disks, stepping all costs
+  // about what stepping the active ones does, and a single disk must stay free.
+  static constexpr std::int64_t kDenseSteps = 2048;
+  static constexpr std::size_t kDenseMin = 8;
 
   struct Setup {
     double dt = 1e-4, L = 1.0, x_f = 0.5, skin = 0.3;
@@ -107,6 +118,15 @@ class FreeFlight {
   // All free disks (wakes with no active disk), up to step s.
   void wake_due(std::int64_t s);
   void wake(std::size_t i, std::int64_t s, WakeCause why);
+  // Most disks active: wake every free one, and try none before the next multiple of kDenseSteps.
+  void step_all_for_a_while(std::int64_t s);
+
+  // For tests: the active disks whose guard holds at step s (the state's
+  // step), and of their free neighbours those the check it skips would wake.
+  struct GuardAudit {
+    std::size_t held = 0, missed = 0;
+  };
+  GuardAudit audit_guards() const;
 
   const FlightCounters& counters() const { return counters_; }
   FlightCounters& counters() { return counters_; }
@@ -120,8 +140,12 @@ class FreeFlight {
     std::uint32_t disk;
     bool operator>(const Event& o) const { return step != o.step ? step > o.step : disk > o.disk; }
   };
-  // Sets cause_ to the bound that ends the flight.
-  std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked);
+  // Sets cause_ to the bound that ends the flight. at: every disk at step s
+  // (a rebuild's view), else each is carried along its parabola here.
+  // done: free disks whose pass of a rebuild has set their free neighbours'
+  // pair limits already, so the pair is not solved twice.
+  std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked, const State* at = nullptr,
+                       const std::vector<std::uint8_t>* done = nullptr);
   // Disk i's own limit (own_wake_, own_cause_) flying from its state at step s.
   void own_limit(std::size_t i, std::int64_t s);
   // Disk i is active, touched nothing this step, is due a try and flies freely.
@@ -143,6 +167,10 @@ class FreeFlight {
   void displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const;
   void rebuild_adjacency();
   void rebuild_active();
+  // Step 2 of after_step for one active disk: wake the free neighbours it
+  // comes near (and set its guard), unless its guard shows none can be near.
+  bool guard_holds(std::uint32_t a, std::int64_t s) const;
+  [[gnu::noinline]] void check_free_neighbours(std::uint32_t a, std::int64_t s);
   double margin(std::size_t active_disk, double speed_free) const;
 
   Setup setup_;
@@ -172,10 +200,25 @@ class FreeFlight {
   std::size_t n_free_ = 0;
   bool active_dirty_ = false, full_rebuild_ = true;
   std::vector<std::uint32_t> woken_;  // since the active list was last brought up to date
+  // An active disk's guard: from its check of every free neighbour at step
+  // `step` (its position then, the least clearance |r| - d and the largest
+  // |v|_1 among them), the clearance left is bounded below by the clearance
+  // then less its own displacement and the free ones' travel on their
+  // parabolas. While that bound exceeds the waking reach the check cannot
+  // wake anything and is skipped: the same wakes at the same steps, without
+  // gathering every free neighbour every step. step < 0: no guard (its free
+  // neighbours changed). Not checkpointed: it only skips checks that would
+  // find nothing.
+  struct Guard {
+    std::int64_t step = -1;
+    double x = 0, y = 0, clearance = 0, v1 = 0;
+  };
+  std::vector<Guard> guard_;
   std::vector<std::uint32_t> adj_start_, adj_;  // both directions of the pair list
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
   std::vector<std::uint32_t> scratch_;
   std::vector<std::int64_t> old_wake_;  // rebuild_list's copy of wake_
+  std::vector<std::uint8_t> pass_done_; // rebuild_list's done (horizon)
   bool defer_queue_ = false;            // set_wake leaves the queue to rebuild_list
   FlightCounters counters_;
 };

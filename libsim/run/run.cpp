@@ -145,8 +145,16 @@ void Run::compute_forces(std::int64_t step_index) {
 }
 
 void Run::step_to(std::int64_t limit) {
-  if (jump_) step_active(limit);
-  else step_all();
+  if (!jump_) {
+    step_all();
+    return;
+  }
+  // Nothing between steps needs the run loop before `limit` (its samples,
+  // checks and checkpoints are all at the multiples `limit` stops at), so the
+  // steps up to it are taken here: a step with one disk active costs little
+  // more than the loop's own bookkeeping did.
+  do step_active(limit);
+  while (state_.step < limit);
 }
 
 void Run::step() {

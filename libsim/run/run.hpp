@@ -93,8 +93,8 @@ class Run {
 
  private:
   void compute_forces(std::int64_t step_index);
-  // One step; with free-flight jumps, possibly several when no disk is
-  // active, but never past step `limit`.
+  // Stepping: one step; with free-flight jumps, every step up to `limit`
+  // (the clock jumping where no disk is active).
   void step_to(std::int64_t limit);
   void step_all();
   void step_active(std::int64_t limit);

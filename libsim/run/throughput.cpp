@@ -36,7 +36,14 @@ Throughput start_record(const Run& run, const Scene& scene, std::int64_t steps) 
   return out;
 }
 
+std::int64_t contacts_so_far(const Run& run) {
+  std::int64_t c = 0;
+  for (const auto& t : run.composition().terms) c += t->stats().contacts;
+  return c;
+}
+
 void time_one_window(Run& run, const Scene& scene, std::int64_t steps, Throughput& out) {
+  const std::int64_t contacts0 = contacts_so_far(run);
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = thread_cpu_seconds();
   run.advance(steps);
@@ -45,6 +52,9 @@ void time_one_window(Run& run, const Scene& scene, std::int64_t steps, Throughpu
   const double work = static_cast<double>(scene.n) * static_cast<double>(steps);
   out.rates.push_back(work / s);
   out.cpu_rates.push_back(work / c);
+  // a running mean over the windows timed so far
+  const double k = static_cast<double>(out.rates.size());
+  out.contacts_per_disk_step += (static_cast<double>(contacts_so_far(run) - contacts0) / work - out.contacts_per_disk_step) / k;
 }
 
 // The schedule's counters over the windows (their difference from `before`).

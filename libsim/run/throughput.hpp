@@ -25,6 +25,10 @@ struct Throughput {
   double stepped_share = 1.0;   // disk-steps integrated by stepping, of all
   double contact_share = -1.0;  // disk-steps in contact, of all (-1: not counted, step mode)
   double events_per_time = 0.0; // frees + wakes per unit of simulated time
+  // Contacts (base and pairs) per disk-step over the timed windows, in either
+  // mode: a dense flow is bistable, and two windows that differ in it differ
+  // in work for reasons of physics, not of the engine.
+  double contacts_per_disk_step = 0.0;
   // Wakes per unit of simulated time by what ended the flight (kWakeCauseNames
   // order), and the schedule's rebuilds of the pair list per unit time.
   std::vector<double> wakes_by_per_time;

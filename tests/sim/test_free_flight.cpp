@@ -208,6 +208,76 @@ TEST(FreeFlight, ACheckpointWithADamagedListFrameIsRefused) {
       << message;
 }
 
+// An active disk skips its check of the free neighbours only while its guard
+// proves the check would wake none: audited at every step of a collisional
+// flow (200 disks on L = 200), where guards hold for most active disk-steps.
+TEST(FreeFlight, AGuardSkipsOnlyChecksThatWouldWakeNothing) {
+  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
+  run.advance(20000);  // past the drop: bouncing, collisions, free flight
+  std::size_t held = 0, missed = 0, active = 0;
+  for (int k = 0; k < 20000; ++k) {
+    run.advance(1);
+    const auto audit = run.free_flight()->audit_guards();
+    held += audit.held;
+    missed += audit.missed;
+    active += run.free_flight()->active().size();
+  }
+  EXPECT_EQ(missed, 0u);
+  EXPECT_GT(held, active / 2) << "guards held for " << held << " of " << active << " active disk-steps";
+}
+
+// A dense flow (the phase diagram's n = 25 on L = 20.04 at sin theta 0.35) has
+// most disks active, where the schedule costs more than it saves: when more
+// than a third are active every disk is woken, and none is freed again before
+// the next multiple of kDenseSteps.
+TEST(FreeFlight, ADenseFlowIsSteppedWholeUntilTheNextMultipleOfItsWindow) {
+  const std::vector<std::string> dense{"scene.n=25", "scene.sin_theta=0.35", "scene.t_end=100"};
+  sim::Run run(with_mode(dense, "jump"));
+  const auto* f = run.free_flight();
+  const auto dense_wakes = [&] { return f->counters().wakes_by[static_cast<std::size_t>(sim::WakeCause::dense)]; };
+  std::int64_t windows = 0, window_end = -1, frees_in_windows = 0, bad_share = 0;
+  for (std::int64_t k = 0; k < 100000; ++k) {
+    const std::int64_t before = dense_wakes(), frees = f->counters().frees;
+    run.advance(1);
+    const std::int64_t s = run.state().step;
+    if (s < window_end) frees_in_windows += f->counters().frees - frees;
+    if (dense_wakes() > before) {
+      ++windows;
+      window_end = (s / sim::FreeFlight::kDenseSteps + 1) * sim::FreeFlight::kDenseSteps;
+      EXPECT_EQ(f->free_count(), 0u) << "step " << s;
+    }
+    if (f->free_count() > 0 && 3 * f->active().size() > 25) ++bad_share;
+  }
+  EXPECT_GT(windows, 0);
+  EXPECT_EQ(frees_in_windows, 0);
+  EXPECT_EQ(bad_share, 0);
+}
+
+// A checkpoint taken inside such a window resumes it: the same bits as the
+// run that went straight on (the window lives in flight/retry).
+TEST(FreeFlight, ACheckpointInsideADenseWindowGivesTheSameBits) {
+  const std::vector<std::string> dense{"scene.n=25", "scene.sin_theta=0.35", "scene.t_end=12"};
+  const auto dir = std::filesystem::temp_directory_path() / ("granflow-ff3-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "c.ckpt").string();
+  sim::Run straight(with_mode(dense, "jump"));
+  straight.run(nullptr, {});
+  sim::Run first(with_mode(dense, "jump"));
+  // To a step inside a window: every disk active, and none may be tried yet.
+  std::int64_t guard = 0;
+  do first.advance(97);
+  while (!(first.free_flight()->counters().wakes_by[static_cast<std::size_t>(sim::WakeCause::dense)] > 0 &&
+           first.free_flight()->free_count() == 0 && first.state().step % sim::FreeFlight::kDenseSteps > 200) &&
+         ++guard < 1000);
+  ASSERT_LT(guard, 1000) << "no dense window reached";
+  sim::write_checkpoint(path, first, 0);
+  sim::Run second(with_mode(dense, "jump"));
+  sim::restore_checkpoint(path, second);
+  second.run(nullptr, {});
+  EXPECT_TRUE(same_bits(second.state(), straight.state()));
+  std::filesystem::remove_all(dir);
+}
+
 namespace {
 
 // The first time the parabola from (x, y, vx, vy) comes within d of a glued
