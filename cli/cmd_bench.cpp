@@ -105,12 +105,12 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
       std::printf("  \"%s\": {\"n\": %lld, \"warmup_time\": %g, \"steps_per_repeat\": %lld, "
                   "\"step_cpu_rate\": %.6g, \"jump_cpu_rate\": %.6g, \"speedup_cpu\": %.4g, "
                   "\"stepped_share\": %.4g, \"contact_share\": %.4g, \"events_per_time\": %.6g, "
-                  "\"list_builds_per_time\": %.6g, \"step_contacts_per_disk_step\": %.6g, "
+                  "\"list_builds_per_time\": %.6g, \"list_moves_per_time\": %.6g, \"step_contacts_per_disk_step\": %.6g, "
                   "\"jump_contacts_per_disk_step\": %.6g, \"wakes_per_time\": {",
                   a.scene.c_str(), static_cast<long long>(a.n), a.warmup_time,
                   static_cast<long long>(a.steps_per_repeat), a.cpu_median(), b.cpu_median(),
                   b.cpu_median() / a.cpu_median(), b.stepped_share, b.contact_share, b.events_per_time,
-                  b.list_builds_per_time, a.contacts_per_disk_step, b.contacts_per_disk_step);
+                  b.list_builds_per_time, b.list_moves_per_time, a.contacts_per_disk_step, b.contacts_per_disk_step);
       for (std::size_t c = 0; c < b.wakes_by_per_time.size(); ++c)
         std::printf("%s\"%s\": %.6g", c ? ", " : "", sim::kWakeCauseNames[c], b.wakes_by_per_time[c]);
       std::printf("}}%s\n", r + 1 < rows.size() ? "," : "");
@@ -133,13 +133,14 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
               "c/ds: contacts (base and pairs) per disk-step in each mode's windows: the two modes' runs part\n"
               "ways (the flow is chaotic), and where these differ the windows differ in physics, not only in cost.\n");
   // Where flights end: which bound wakes the disks, per unit of simulated time.
-  std::printf("\nwakes per unit time, by what ended the flight; list: the schedule's pair-list rebuilds\n%-12s", "scene");
+  std::printf("\nwakes per unit time, by what ended the flight; list builds: the schedule's rebuilds of the pair\n"
+              "list; ref moves: disks at the list's reach whose reference alone moved (no rebuild)\n%-12s", "scene");
   for (const char* name : sim::kWakeCauseNames) std::printf(" %11s", name);
-  std::printf(" %11s\n", "list builds");
+  std::printf(" %11s %11s\n", "list builds", "ref moves");
   for (const auto& [a, b] : rows) {
     std::printf("%-12s", b.scene.c_str());
     for (double w : b.wakes_by_per_time) std::printf(" %11.4g", w);
-    std::printf(" %11.4g\n", b.list_builds_per_time);
+    std::printf(" %11.4g %11.4g\n", b.list_builds_per_time, b.list_moves_per_time);
   }
   return 0;
 }

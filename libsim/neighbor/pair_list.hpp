@@ -51,6 +51,17 @@ class PairList {
   // Positions at the last build (the rebuild rule measures displacements from them).
   const std::vector<double>& x_ref() const { return x_ref_; }
   const std::vector<double>& y_ref() const { return y_ref_; }
+  double cutoff() const { return cutoff_; }
+  // The list holds while every unlisted pair's reference positions are at
+  // least d + skin apart and every disk is within skin/2 of its own (in a
+  // frame common to all): the two together keep such a pair apart. Disk i may
+  // so take a new reference (x, y) in [0, L) x R, without a rebuild, if every
+  // disk whose reference lies within d + skin of it is listed with i: the
+  // caller (the free-flight schedule) checks that.
+  void move_ref(std::size_t i, double x, double y) {
+    x_ref_[i] = x;
+    y_ref_[i] = y;
+  }
 
   // Checkpoint support: the list and the positions of the last build.
   void collect_arrays(std::vector<NamedArray>& out, const std::string& prefix) {

@@ -263,6 +263,30 @@ void FreeFlight::rebuild_list(std::int64_t s) {
     if (free_[i] && wake_[i] <= s) wake(i, s, cause_of(i));
 }
 
+bool FreeFlight::move_list_ref(std::size_t i, std::int64_t s) {
+  if (list_->rows() != state_->size() || list_builds_seen_ != list_->builds() || adj_start_.empty()) return false;
+  const double L = setup_.L;
+  double x, y, vx, vy, sx, sy;
+  kinematics(i, s, x, y, vx, vy);
+  frame_shift(s, sx, sy);
+  double xr = x - sx;  // where the frame puts it at the build
+  xr -= L * std::floor(xr / L);
+  const double yr = y - sy;
+  if (!(xr >= 0.0 && xr < L) || !std::isfinite(yr)) return false;
+  const double c2 = list_->cutoff() * list_->cutoff();
+  const double *X = list_->x_ref().data(), *Y = list_->y_ref().data();
+  const auto* b = adj_.data() + adj_start_[i];
+  const auto* e = adj_.data() + adj_start_[i + 1];
+  for (std::size_t j = 0, n = state_->size(); j < n; ++j) {
+    const double dx = wrap_dx(xr - X[j], L), dy = yr - Y[j];
+    if (!(dx * dx + dy * dy < c2) || j == i) continue;
+    if (std::find(b, e, static_cast<std::uint32_t>(j)) == e) return false;  // unlisted: a rebuild lists it
+  }
+  list_->move_ref(i, xr, yr);
+  ++counters_.list_moves;
+  return true;
+}
+
 [[gnu::always_inline]] inline double FreeFlight::margin(std::size_t a, double speed_free) const {
   // How near an active disk may come to a free one before the free one is
   // stepped: four steps of their closing speed and of the active disk's
@@ -453,11 +477,28 @@ void FreeFlight::wake_due(std::int64_t s) {
     const Event e = queue_.top();
     if (e.step > s) break;
     if (cause_of(e.disk) == WakeCause::list && list_) {
-      // A free disk about to leave the list's reach: the list is rebuilt (with
-      // every disk where it is now) rather than the disk stepped; the rebuild
-      // computes every free disk's wake afresh and wakes those it must. The
-      // event stays queued: no later than the disk's new wake, it is put back
-      // there (or dropped) by settle_top.
+      // A free disk about to leave the list's reach. Mostly its reference
+      // alone can move, and only its own wake is computed again; else the
+      // list is rebuilt (with every disk where it is now) rather than the
+      // disk stepped: the rebuild computes every free disk's wake afresh and
+      // wakes those it must. Either way the event stays queued: no later than
+      // the disk's new wake, it is put back there (or dropped) by settle_top.
+      if (move_list_ref(e.disk, s)) {
+        wake_[e.disk] = kNever;
+        bool blocked = false;
+        const std::int64_t w = horizon(e.disk, s, blocked);
+        if (blocked || w <= s) {
+          queue_.pop();
+          wake(e.disk, s, WakeCause::rebuild);
+          continue;
+        }
+        defer_queue_ = true;  // the queued event re-arms at the new wake
+        set_wake(e.disk, w, cause_);
+        defer_queue_ = false;
+        for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2)
+          set_wake(scratch_[k], s + scratch_[k + 1], WakeCause::free_pair);
+        continue;
+      }
       rebuild_list(s);
       continue;
     }

@@ -63,6 +63,7 @@ struct FlightCounters {
   std::int64_t frees = 0, wakes = 0;    // transitions
   std::int64_t clock_jumps = 0;         // jumps of the clock with no disk active
   std::int64_t list_builds = 0;         // rebuilds of the pair list by the schedule
+  std::int64_t list_moves = 0;          // list events met by moving one disk's reference instead
   std::int64_t wakes_by[static_cast<std::size_t>(WakeCause::count)] = {};
 };
 
@@ -156,6 +157,12 @@ class FreeFlight {
   // Brings the queue's top to a due event of a free disk; false if none is left.
   bool settle_top();
   bool list_due() const;
+  // A free disk at the list's reach: its reference moves to where it is (in
+  // the list's frame) if no disk unlisted with it has its reference within
+  // d + skin of there; false if one has (then the list is rebuilt). Listing
+  // such a disk instead was measured slower: the list's rows and the
+  // neighbour table are then rebuilt for every move.
+  bool move_list_ref(std::size_t i, std::int64_t s);
   double list_reach(double speed) const;
   // The pair list is valid while every disk is within list_reach of its build
   // position moved with the frame: x_ref + u (s - frame_step) dt. Any drift u

@@ -71,6 +71,7 @@ void add_shares(const Run& run, const FlightCounters& before, std::int64_t steps
   for (std::size_t c = 0; c < std::size(now.wakes_by); ++c)
     out.wakes_by_per_time.push_back(static_cast<double>(now.wakes_by[c] - before.wakes_by[c]) / time);
   out.list_builds_per_time = static_cast<double>(now.list_builds - before.list_builds) / time;
+  out.list_moves_per_time = static_cast<double>(now.list_moves - before.list_moves) / time;
 }
 
 Throughput time_windows(Run& run, const Scene& scene, std::int64_t steps, int repeats) {

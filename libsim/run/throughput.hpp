@@ -33,6 +33,7 @@ struct Throughput {
   // order), and the schedule's rebuilds of the pair list per unit time.
   std::vector<double> wakes_by_per_time;
   double list_builds_per_time = 0.0;
+  double list_moves_per_time = 0.0;  // list events met by moving one disk's reference, per unit time
   double median() const;
   double cpu_median() const;
   std::string composition;

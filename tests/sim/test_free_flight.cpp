@@ -1,6 +1,7 @@
 // Free flight in one jump (numerics.free_flight = jump): what it must keep.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -224,6 +225,53 @@ TEST(FreeFlight, AGuardSkipsOnlyChecksThatWouldWakeNothing) {
   }
   EXPECT_EQ(missed, 0u);
   EXPECT_GT(held, active / 2) << "guards held for " << held << " of " << active << " active disk-steps";
+}
+
+// Two disks flying apart fast, high above the base: no common drift fits
+// both, so each reaches the list's reach every 0.025 of time (about 120 times
+// in t = 3), and each time its reference alone moves, with no rebuild (no
+// disk is near). The paths are the stepped ones.
+TEST(FreeFlight, ADiskAtTheListsReachInEmptySpaceMovesItsReferenceNotTheList) {
+  const std::vector<std::string> apart{"scene.n=2", "scene.n_s=200", "initial.layout=list", "initial.x=90,110",
+                                       "initial.y=60,60", "initial.u=-6,6", "initial.v=1,1", "scene.t_end=3"};
+  BothModes both(apart);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(both.jump.state().x[i], both.step.state().x[i], 1e-9);
+    EXPECT_NEAR(both.jump.state().y[i], both.step.state().y[i], 1e-9);
+  }
+  const auto& c = both.jump.free_flight()->counters();
+  EXPECT_GE(c.list_moves, 100);
+  EXPECT_LE(c.list_builds, 2);
+}
+
+// What keeps a Verlet list valid, checked at every step of a collisional
+// flow while references move: every unlisted pair's references are at least
+// d + skin apart (with every disk within skin/2 of its own, kept by the
+// schedule's list events, no unlisted pair can touch).
+TEST(FreeFlight, MovedReferencesKeepEveryUnlistedPairAtLeastTheCutoffApart) {
+  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
+  run.advance(20000);
+  const sim::PairList* list = run.composition().pair_list;
+  ASSERT_NE(list, nullptr);
+  const std::int64_t moves0 = run.free_flight()->counters().list_moves;
+  std::int64_t too_close = 0;
+  for (int k = 0; k < 40; ++k) {
+    run.advance(250);
+    const auto &X = list->x_ref(), &Y = list->y_ref();
+    const auto &row = list->row_start(), &nbr = list->neighbour();
+    const double L = list->L(), c2 = list->cutoff() * list->cutoff();
+    for (std::size_t i = 0; i < X.size(); ++i)
+      for (std::size_t j = i + 1; j < X.size(); ++j) {
+        double dx = X[j] - X[i];
+        dx -= L * std::nearbyint(dx / L);
+        const double dy = Y[j] - Y[i];
+        if (dx * dx + dy * dy >= c2) continue;
+        const bool listed = std::find(nbr.begin() + row[i], nbr.begin() + row[i + 1], j) != nbr.begin() + row[i + 1];
+        too_close += !listed;
+      }
+  }
+  EXPECT_EQ(too_close, 0);
+  EXPECT_GT(run.free_flight()->counters().list_moves - moves0, 50);  // references did move
 }
 
 // A dense flow (the phase diagram's n = 25 on L = 20.04 at sin theta 0.35) has
