@@ -21,6 +21,8 @@ struct RoughBase {
   std::int64_t left_of(double x) const { return static_cast<std::int64_t>(std::floor(x / spacing())); }
   // Glued index k folded into 0 .. n_s-1: the identity of a base contact.
   int wrap(std::int64_t k) const {
+    if (k >= 0 && k < n_s) return static_cast<int>(k);  // the usual case, without a division per contact
+    if (k == -1 || k == n_s) return k < 0 ? n_s - 1 : 0;
     const std::int64_t m = k % n_s;
     return static_cast<int>(m < 0 ? m + n_s : m);
   }

@@ -12,23 +12,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
-// The two roots from the form that does not cancel (q = -(b + sign(b) sqrt(disc)) / 2).
-double first_root(double a, double b, double c) {
-  if (!(c > 0.0)) return 0.0;
-  if (a == 0.0) return b < 0.0 ? -c / b : kInf;
-  const double disc = b * b - 4.0 * a * c;
-  if (disc < 0.0) return kInf;  // a > 0 here: a minimum above zero
-  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
-  double t = kInf;
-  const double r1 = q / a;
-  if (r1 > 0.0) t = std::min(t, r1);
-  if (q != 0.0) {
-    const double r2 = c / q;
-    if (r2 > 0.0) t = std::min(t, r2);
-  }
-  return t;
-}
-
 // Conservative advancement:
 // for the distance f(t) from a glued centre, f'' = (|r'|^2 - f'^2) / f + (r / f).g >= -|g|,
 // so f(t0 + h) >= f(t0) + f'(t0) h - |g| h^2 / 2 holds from any t0, and the
