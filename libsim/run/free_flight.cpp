@@ -60,9 +60,14 @@ void FreeFlight::set_frame(double ux, double uy, std::int64_t s) {
 }
 
 void FreeFlight::frame_shift(std::int64_t s, double& sx, double& sy) const {
-  const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
-  sx = fold_dx(frame_u_[0] * tau, setup_.L);
-  sy = frame_u_[1] * tau;
+  // Asked for every step and by every plan of a flight: kept for the last step
+  // asked (a division and a rounding less each time), keyed by the frame too.
+  if (s != shift_.step || frame_step_[0] != shift_.frame_step || frame_u_[0] != shift_.ux || frame_u_[1] != shift_.uy) {
+    const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
+    shift_ = {s, frame_step_[0], frame_u_[0], frame_u_[1], fold_dx(frame_u_[0] * tau, setup_.L), frame_u_[1] * tau};
+  }
+  sx = shift_.sx;
+  sy = shift_.sy;
 }
 
 [[gnu::always_inline]] inline void FreeFlight::displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const {

@@ -171,6 +171,11 @@ class FreeFlight {
   void set_frame(double ux, double uy, std::int64_t s);
   // The frame's displacement at step s (x folded into [-L/2, L/2]).
   void frame_shift(std::int64_t s, double& sx, double& sy) const;
+  struct Shift {
+    std::int64_t step = -1, frame_step = -1;
+    double ux = 0, uy = 0, sx = 0, sy = 0;
+  };
+  mutable Shift shift_;  // frame_shift's last answer
   void displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const;
   void rebuild_adjacency();
   void rebuild_active();
