@@ -36,6 +36,7 @@ void FreeFlight::reset() {
   free_.assign(n, 0);
   since_.assign(n, 0);
   wake_.assign(n, kNever);
+  pair_wake_.assign(n, kNever);
   is_active_.assign(n, 1);
   touched_.assign(n, 0);
   retry_.assign(n, 0);
@@ -95,6 +96,13 @@ void FreeFlight::restore() {
       throw InputError("flight/since or flight/wake of disk " + std::to_string(i + 1) +
                        " lies outside the run's present (damaged checkpoint)");
   }
+  if (pair_wake_.size() != n)
+    throw InputError("flight/pair_wake holds " + std::to_string(pair_wake_.size()) + " values for " +
+                     std::to_string(n) + " disks (damaged checkpoint)");
+  for (std::size_t i = 0; i < n; ++i)  // a wake is no later than its pairs' least
+    if (free_[i] && pair_wake_[i] < wake_[i])
+      throw InputError("flight/pair_wake of disk " + std::to_string(i + 1) +
+                       " is before its wake (damaged checkpoint)");
   if (frame_u_.size() != 2 || frame_step_.size() != 1 || !std::isfinite(frame_u_[0]) ||
       !std::isfinite(frame_u_[1]) || frame_step_[0] < 0 || frame_step_[0] > now)
     throw InputError("flight/frame or flight/frame_step is not a drift velocity and a past step (damaged checkpoint)");
@@ -120,6 +128,7 @@ void FreeFlight::collect_arrays(std::vector<NamedArray>& out) {
   out.push_back({"flight/frame_step", &frame_step_});
   out.push_back({"flight/since", &since_});
   out.push_back({"flight/wake", &wake_});
+  out.push_back({"flight/pair_wake", &pair_wake_});
   out.push_back({"flight/retry", &retry_});
   out.push_back({"flight/cause", &cause_of_});
 }
@@ -223,7 +232,7 @@ bool FreeFlight::list_due() const {
 }
 
 void FreeFlight::rebuild_list(std::int64_t s) {
-  State view;
+  State& view = view_;
   fill_view(view, s);
   // The list's frame drifts with the mean velocity: what invalidates a list is
   // disks moving relative to one another, and in a flow they move together.
@@ -236,30 +245,67 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   set_frame(ux / n, uy / n, s);
   list_->build(view);
   ++counters_.list_builds;
+  old_adj_start_.swap(adj_start_);
+  old_adj_.swap(adj_);
   rebuild_adjacency();
-  // New neighbours: every free disk's wake is computed afresh. The queue holds
-  // for every free disk an event no later than its wake (an earlier one is
-  // put back at the wake when it comes up), so only wakes that moved earlier
-  // are queued, after the pass.
+  // Every free disk's wake afresh: its own limits are kept, the list's is new,
+  // and of its pairs only those new to the list are solved (a pair limit
+  // depends on the two parabolas alone, so the others in pair_wake_ hold).
+  // The queue holds for every free disk an event no later than its wake (an
+  // earlier one is put back at the wake when it comes up), so only wakes that
+  // moved earlier are queued, after the pass.
   old_wake_.assign(wake_.begin(), wake_.end());
-  for (std::size_t i = 0; i < free_.size(); ++i)
-    if (free_[i]) wake_[i] = kNever;
-  defer_queue_ = true;
-  // Each pair of free disks is solved once, in the pass of its lower index,
-  // unless that pass ended blocked (its limits were not applied).
-  pass_done_.assign(free_.size(), 0);
+  blocked_.assign(free_.size(), 0);
+  const bool had = old_adj_start_.size() == adj_start_.size();
   for (std::size_t i = 0; i < free_.size(); ++i) {
     if (!free_[i]) continue;
-    bool blocked = false;
-    const std::int64_t w = horizon(i, s, blocked, &view, &pass_done_);
-    if (blocked || w <= s) {  // due now: woken below with the others
+    wake_[i] = kNever;
+    // Pass 1 for i: its neighbours new to the list (both lists are sorted).
+    std::uint32_t o = had ? old_adj_start_[i] : 0;
+    const std::uint32_t o_end = had ? old_adj_start_[i + 1] : 0;
+    const double speed = std::sqrt(view.vx[i] * view.vx[i] + view.vy[i] * view.vy[i]);
+    for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) {
+      const std::uint32_t j = adj_[e];
+      while (o < o_end && old_adj_[o] < j) ++o;
+      if (o < o_end && old_adj_[o] == j) continue;  // listed before: guarded or limited already
+      if (free_[j] && j < i) continue;              // solved in j's pass
+      const double rx = wrap_dx(view.x[j] - view.x[i], setup_.L), ry = view.y[j] - view.y[i];
+      const std::int64_t k = pair_steps(rx, ry, view.vx[j] - view.vx[i], view.vy[j] - view.vy[i]);
+      const std::int64_t w = k >= kNever ? kNever : s + k;
+      if (!free_[j]) {  // as a try: an active disk close by blocks, unless it can fly now too
+        const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
+        if (gap >= 2.0 * margin(j, speed)) continue;
+        if (!can_try(j, s)) {
+          blocked_[i] = 1;
+          continue;
+        }
+        pair_wake_[i] = std::min(pair_wake_[i], w);
+        continue;
+      }
+      pair_wake_[i] = std::min(pair_wake_[i], w);
+      pair_wake_[j] = std::min(pair_wake_[j], w);
+    }
+  }
+  // Pass 2: each free disk's wake, the same precedence of causes as a try.
+  defer_queue_ = true;
+  for (std::size_t i = 0; i < free_.size(); ++i) {
+    if (!free_[i]) continue;
+    std::int64_t w = own_wake_[i];
+    WakeCause why = own_cause_[i];
+    const std::int64_t k_list = list_steps(i, view.x[i], view.y[i], view.vx[i], view.vy[i], s);
+    if (k_list < kNever && s + k_list < w) {
+      w = s + k_list;
+      why = WakeCause::list;
+    }
+    if (pair_wake_[i] < w) {
+      w = pair_wake_[i];
+      why = WakeCause::free_pair;
+    }
+    if (blocked_[i] || w <= s) {  // due now: woken below with the others
       set_wake(i, s, WakeCause::rebuild);
       continue;
     }
-    set_wake(i, w, cause_);
-    for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2)
-      set_wake(scratch_[k], s + scratch_[k + 1], WakeCause::free_pair);
-    pass_done_[i] = 1;
+    set_wake(i, w, why);
   }
   defer_queue_ = false;
   for (std::size_t i = 0; i < free_.size(); ++i)
@@ -346,37 +392,49 @@ void FreeFlight::own_limit(std::size_t i, std::int64_t s) {
   own_wake_[i] = k_own >= kNever ? kNever : s + k_own;
 }
 
-std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked, const State* at,
-                                 const std::vector<std::uint8_t>* done) {
+std::int64_t FreeFlight::pair_steps(double rx, double ry, double wx, double wy) const {
+  // Two free disks under one gravity: straight lines relative to each other.
+  constexpr double reach2 = (kDiameter + 1e-6) * (kDiameter + 1e-6);
+  return to_steps(first_root(wx * wx + wy * wy, 2.0 * (rx * wx + ry * wy), rx * rx + ry * ry - reach2), setup_.dt);
+}
+
+std::int64_t FreeFlight::list_steps(std::size_t i, double x, double y, double vx, double vy, std::int64_t s) const {
+  // The pair list's validity: a bound on the displacement from the build
+  // position relative to the list's frame (|e + w h + g h^2 / 2| with w the
+  // velocity relative to the frame).
+  const double g = std::sqrt(setup_.g[0] * setup_.g[0] + setup_.g[1] * setup_.g[1]);
+  double ex, ey;
+  displacement(i, x, y, s, ex, ey);
+  const double d0 = std::sqrt(ex * ex + ey * ey);
+  const double wx = vx - frame_u_[0], wy = vy - frame_u_[1], w = std::sqrt(wx * wx + wy * wy);
+  return to_steps(first_root(-0.5 * g, -w, list_reach(w) - d0), setup_.dt);
+}
+
+void FreeFlight::limit_pair(std::size_t j, std::int64_t w) {
+  pair_wake_[j] = std::min(pair_wake_[j], w);
+  set_wake(j, w, WakeCause::free_pair);
+}
+
+std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
   // The last step up to which disk i, flying freely from step s, touches
   // nothing and needs nothing; pair limits with free neighbours go to scratch_
-  // as (j, steps) for the caller to apply to j as well.
+  // as (j, steps) for the caller to apply to j as well, and their least (with
+  // those of active neighbours that can fly now) to pair_k_.
   scratch_.clear();
   blocked = false;
-  const double dt = setup_.dt, g_x = setup_.g[0], g_y = setup_.g[1];
-  const auto where = [&](std::size_t k, double& xk, double& yk, double& vxk, double& vyk) {
-    if (!at) return kinematics(k, s, xk, yk, vxk, vyk);
-    xk = at->x[k];  // fill_view: the same expression as kinematics
-    yk = at->y[k];
-    vxk = at->vx[k];
-    vyk = at->vy[k];
-  };
+  pair_k_ = kNever;
   double x, y, vx, vy;
-  where(i, x, y, vx, vy);
+  kinematics(i, s, x, y, vx, vy);
   const bool listed = list_ && !adj_start_.empty();
   const double L = setup_.L, speed = std::sqrt(vx * vx + vy * vy);
   // Neighbours first: an active one close by blocks the flight, and that is
   // the usual reason a try fails, so the base's limit is not looked for then.
   std::int64_t k_pairs = kNever;
   if (listed) {
-    const double reach2 = (kDiameter + 1e-6) * (kDiameter + 1e-6);
     for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) {
       const std::uint32_t j = adj_[e];
-      // Its pass limited this pair for both: it was free, not blocked and
-      // every pair limit of it at least a step, so this one changes nothing here.
-      if (done && (*done)[j]) continue;
       double xj, yj, vxj, vyj;
-      where(j, xj, yj, vxj, vyj);
+      kinematics(j, s, xj, yj, vxj, vyj);
       const double rx = wrap_dx(xj - x, L), ry = yj - y;
       if (!free_[j]) {
         const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
@@ -389,15 +447,14 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked, c
           return s;
         }
       }
-      const double wx = vxj - vx, wy = vyj - vy;  // straight lines relative to each other
-      const double tij = first_root(wx * wx + wy * wy, 2.0 * (rx * wx + ry * wy), rx * rx + ry * ry - reach2);
-      const std::int64_t kij = to_steps(tij, dt);
+      const std::int64_t kij = pair_steps(rx, ry, vxj - vx, vyj - vy);
       k_pairs = std::min(k_pairs, kij);
       if (!free_[j]) continue;  // its own try takes this pair's limit from i
       scratch_.push_back(j);
       scratch_.push_back(static_cast<std::uint32_t>(std::min<std::int64_t>(kij, 0xffffffffLL)));
     }
   }
+  pair_k_ = k_pairs;
   if (!free_[i]) own_limit(i, s);  // a free disk keeps the one from its freeing
   cause_ = own_cause_[i];
   std::int64_t k = own_wake_[i] >= kNever ? kNever : own_wake_[i] - s;
@@ -405,12 +462,7 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked, c
     // The pair list's validity: a bound on the displacement from the build
     // position relative to the list's frame (|e + w h + g h^2 / 2| with w the
     // velocity relative to the frame).
-    const double g = std::sqrt(g_x * g_x + g_y * g_y);
-    double ex, ey;
-    displacement(i, x, y, s, ex, ey);
-    const double d0 = std::sqrt(ex * ex + ey * ey);
-    const double wx = vx - frame_u_[0], wy = vy - frame_u_[1], w = std::sqrt(wx * wx + wy * wy);
-    const std::int64_t k_list = to_steps(first_root(-0.5 * g, -w, list_reach(w) - d0), dt);
+    const std::int64_t k_list = list_steps(i, x, y, vx, vy, s);
     if (k_list < k) {
       k = k_list;
       cause_ = WakeCause::list;
@@ -451,6 +503,7 @@ void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   since_[i] = s;
   wake_[i] = kNever;
   set_wake(i, w, cause_);
+  pair_wake_[i] = pair_k_ >= kNever ? kNever : s + pair_k_;
   is_active_[i] = 0;
   ++n_free_;
   active_dirty_ = true;
@@ -459,7 +512,7 @@ void FreeFlight::try_free(std::size_t i, std::int64_t s) {
     for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) guard_[adj_[e]].step = -1;
   for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) {
     const std::uint32_t j = scratch_[k];
-    if (free_[j]) set_wake(j, s + scratch_[k + 1], WakeCause::free_pair);
+    if (free_[j]) limit_pair(j, s + scratch_[k + 1]);
   }
 }
 
@@ -468,6 +521,7 @@ void FreeFlight::wake(std::size_t i, std::int64_t s, WakeCause why) {
   integrator_->advance_free(i, s - since_[i], setup_.dt, setup_.g);
   free_[i] = 0;
   wake_[i] = kNever;
+  pair_wake_[i] = kNever;
   is_active_[i] = 1;
   --n_free_;
   woken_.push_back(static_cast<std::uint32_t>(i));
@@ -514,8 +568,8 @@ void FreeFlight::wake_due(std::int64_t s) {
         defer_queue_ = true;  // the queued event re-arms at the new wake
         set_wake(e.disk, w, cause_);
         defer_queue_ = false;
-        for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2)
-          set_wake(scratch_[k], s + scratch_[k + 1], WakeCause::free_pair);
+        pair_wake_[e.disk] = pair_k_ >= kNever ? kNever : s + pair_k_;  // all its pairs, solved afresh
+        for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) limit_pair(scratch_[k], s + scratch_[k + 1]);
         continue;
       }
       rebuild_list(s);
@@ -592,6 +646,27 @@ FreeFlight::GuardAudit FreeFlight::audit_guards() const {
     }
   }
   return out;
+}
+
+std::size_t FreeFlight::audit_free_pairs() const {
+  const std::int64_t s = state_->step;
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < free_.size(); ++i) {
+    if (!free_[i]) continue;
+    double xi, yi, vxi, vyi;
+    kinematics(i, s, xi, yi, vxi, vyi);
+    for (std::size_t j = i + 1; j < free_.size(); ++j) {
+      if (!free_[j]) continue;
+      double xj, yj, vxj, vyj;
+      kinematics(j, s, xj, yj, vxj, vyj);
+      const double rx = wrap_dx(xj - xi, setup_.L), ry = yj - yi, wx = vxj - vxi, wy = vyj - vyi;
+      const double t = first_root(wx * wx + wy * wy, 2.0 * (rx * wx + ry * wy), rx * rx + ry * ry - kDiameter * kDiameter);
+      if (!(t < 1e15)) continue;
+      const std::int64_t last_before = s + static_cast<std::int64_t>(std::floor(t / setup_.dt));
+      bad += std::min(wake_[i], wake_[j]) > last_before;
+    }
+  }
+  return bad;
 }
 
 void FreeFlight::after_step(std::int64_t s) {

@@ -128,6 +128,9 @@ class FreeFlight {
     std::size_t held = 0, missed = 0;
   };
   GuardAudit audit_guards() const;
+  // For tests: the pairs of free disks (all pairs, listed or not) that could
+  // touch, on their parabolas, before either is woken.
+  std::size_t audit_free_pairs() const;
 
   const FlightCounters& counters() const { return counters_; }
   FlightCounters& counters() { return counters_; }
@@ -141,12 +144,15 @@ class FreeFlight {
     std::uint32_t disk;
     bool operator>(const Event& o) const { return step != o.step ? step > o.step : disk > o.disk; }
   };
-  // Sets cause_ to the bound that ends the flight. at: every disk at step s
-  // (a rebuild's view), else each is carried along its parabola here.
-  // done: free disks whose pass of a rebuild has set their free neighbours'
-  // pair limits already, so the pair is not solved twice.
-  std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked, const State* at = nullptr,
-                       const std::vector<std::uint8_t>* done = nullptr);
+  // Sets cause_ to the bound that ends the flight, pair_k_ to its pairs' least.
+  std::int64_t horizon(std::size_t i, std::int64_t s, bool& blocked);
+  // Steps before a pair of free disks at r = (rx, ry) apart with relative
+  // velocity w could touch; steps before free disk i (at x, y with v at step s)
+  // could leave the list's reach.
+  std::int64_t pair_steps(double rx, double ry, double wx, double wy) const;
+  std::int64_t list_steps(std::size_t i, double x, double y, double vx, double vy, std::int64_t s) const;
+  // A pair limit w (a step) for free disk j: into its pairs' least and its wake.
+  void limit_pair(std::size_t j, std::int64_t w);
   // Disk i's own limit (own_wake_, own_cause_) flying from its state at step s.
   void own_limit(std::size_t i, std::int64_t s);
   // Disk i is active, touched nothing this step, is due a try and flies freely.
@@ -194,6 +200,10 @@ class FreeFlight {
   std::vector<std::int8_t> free_;     // 1: in free flight (checkpointed)
   std::vector<std::int64_t> since_;   // step of the free disk's stored state (checkpointed)
   std::vector<std::int64_t> wake_;    // step after which it must be stepped (checkpointed)
+  // The least limit (a step) of the pairs a free disk's flight was planned
+  // against: a pair limit depends on the two parabolas alone, so a rebuild
+  // of the list solves only the pairs new to it (checkpointed).
+  std::vector<std::int64_t> pair_wake_;
   std::vector<std::int64_t> retry_;   // step of the next attempt to free it (checkpointed)
   std::vector<double> frame_u_{0.0, 0.0};        // the pair list's frame: drift velocity (checkpointed)
   std::vector<std::int64_t> frame_step_{0};      // and the step it was set (checkpointed)
@@ -230,7 +240,12 @@ class FreeFlight {
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
   std::vector<std::uint32_t> scratch_;
   std::vector<std::int64_t> old_wake_;  // rebuild_list's copy of wake_
-  std::vector<std::uint8_t> pass_done_; // rebuild_list's done (horizon)
+  // rebuild_list's scratch: the neighbour table before the build, the free
+  // disks an active one blocks, the view of every disk at the step.
+  std::vector<std::uint32_t> old_adj_start_, old_adj_;
+  std::vector<std::uint8_t> blocked_;
+  State view_;
+  std::int64_t pair_k_ = kNever;  // horizon's least pair limit (steps)
   bool defer_queue_ = false;            // set_wake leaves the queue to rebuild_list
   FlightCounters counters_;
 };

@@ -274,6 +274,25 @@ TEST(FreeFlight, MovedReferencesKeepEveryUnlistedPairAtLeastTheCutoffApart) {
   EXPECT_GT(run.free_flight()->counters().list_moves - moves0, 50);  // references did move
 }
 
+// What the schedule's pair limits promise, audited over every pair of free
+// disks (listed or not) through a collisional flow with list rebuilds and
+// reference moves: none can touch on its parabolas before one of the two is
+// woken. A rebuild solves only the pairs new to the list, so this is also
+// the test that the limits it keeps still hold.
+TEST(FreeFlight, NoTwoFreeDisksCanTouchBeforeEitherWakes) {
+  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
+  run.advance(20000);
+  const auto& c = run.free_flight()->counters();
+  const std::int64_t builds0 = c.list_builds;
+  std::size_t bad = 0;
+  for (int k = 0; k < 400; ++k) {
+    run.advance(50);
+    bad += run.free_flight()->audit_free_pairs();
+  }
+  EXPECT_EQ(bad, 0u);
+  EXPECT_GT(c.list_builds - builds0, 5);  // the limits kept through rebuilds were audited
+}
+
 // A dense flow (the phase diagram's n = 25 on L = 20.04 at sin theta 0.35) has
 // most disks active, where the schedule costs more than it saves: when more
 // than a third are active every disk is woken, and none is freed again before
