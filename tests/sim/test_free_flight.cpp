@@ -180,6 +180,20 @@ TEST(FreeFlight, ACheckpointWithAFutureFreeStepIsRefused) {
       << message;
 }
 
+// A free disk's pairs' least limit cannot come before its wake (a rebuild
+// would otherwise keep a limit the flight was never planned against).
+TEST(FreeFlight, ACheckpointWithAPairLimitBeforeTheWakeIsRefused) {
+  std::size_t k = 0;
+  const std::string message = refusal_after([&](sim::Run& run) {
+    while (k < 20 && !run.free_flight()->is_free(k)) ++k;
+    ASSERT_LT(k, 20u);
+    array_of<std::int64_t>(run, "flight/pair_wake", k) = array_of<std::int64_t>(run, "flight/wake", k) - 1;
+  });
+  EXPECT_NE(message.find("flight/pair_wake of disk " + std::to_string(k + 1) + " is before its wake (damaged checkpoint)"),
+            std::string::npos)
+      << message;
+}
+
 // The pair list's frame drifts with the mean velocity: a row of disks flying
 // together, fast, keeps its list for long (what invalidates a list is disks
 // moving relative to one another), where a list at rest would be rebuilt
