@@ -11,15 +11,16 @@
 // at least kMinHorizon steps. Its wake step is the first of:
 //   - it would leave its half of the box ([0, x_f) or [x_f, L)): crossings of
 //     x_f and wraps at 0 / L are then detected by stepping, as always;
-//   - it would come below the bumps' envelope y = d (no glued disk reaches
-//     higher), or, already below it, could have covered the gap to the nearest
-//     glued disk at its speed growing under gravity (then it is tested again);
-//   - it could have moved skin/2 from where the pair list was built;
+//   - it could touch a glued disk of the base (first_base_touch: a
+//     conservative advancement, never later than the touch);
+//   - it could have moved skin/2 from where the pair list was built (in the
+//     list's drifting frame): then its reference moves, or the list is rebuilt;
 //   - it would come within d of another free disk: two free disks under the
 //     same gravity move in a straight line relative to each other, so that time
 //     is the root of a quadratic.
 // Every step, each active disk checks its listed neighbours that are free and
-// wakes any that is within a margin of it (a few steps of their closing speed).
+// wakes any that is within a margin of it (a few steps of their closing speed),
+// unless its guard proves that none can be (Guard, below).
 // A woken disk is stepped from then on, so every contact is integrated exactly
 // as without the schedule; what differs is round-off on the parabolas.
 //
@@ -72,8 +73,8 @@ class FreeFlight {
   static constexpr std::int64_t kMinHorizon = 16;  // freeing costs about as much as this many steps
   static constexpr std::int64_t kRetryAfter = 8;   // a disk that could not be freed is tried again this many steps on
   static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max() / 4;
-  // A dense flow: when more than half the disks are active, the schedule costs
-  // more than it saves (an active disk is stepped through index lists, checked
+  // A dense flow: when more than a third of the disks are active (a measured
+  // break-even, docs/performance.md), the schedule costs more than it saves (an active disk is stepped through index lists, checked
   // against its free neighbours and tried again and again, where stepping every
   // disk runs in vectorised loops). Every disk is then woken and none is tried
   // before the next multiple of kDenseSteps, which retry_ holds: no state of
