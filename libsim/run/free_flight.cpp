@@ -502,18 +502,21 @@ void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   free_[i] = 1;
   since_[i] = s;
   wake_[i] = kNever;
-  set_wake(i, w, cause_);
-  pair_wake_[i] = pair_k_ >= kNever ? kNever : s + pair_k_;
+  take_plan(i, s, w, false);
   is_active_[i] = 0;
   ++n_free_;
   active_dirty_ = true;
   ++counters_.frees;
   if (!adj_start_.empty())  // a new free neighbour for each of its neighbours
     for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) guard_[adj_[e]].step = -1;
-  for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) {
-    const std::uint32_t j = scratch_[k];
-    if (free_[j]) limit_pair(j, s + scratch_[k + 1]);
-  }
+}
+
+void FreeFlight::take_plan(std::size_t i, std::int64_t s, std::int64_t w, bool queued) {
+  defer_queue_ = queued;  // an event of i already queued re-arms at w
+  set_wake(i, w, cause_);
+  defer_queue_ = false;
+  pair_wake_[i] = pair_k_ >= kNever ? kNever : s + pair_k_;  // all its pairs, solved afresh
+  for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) limit_pair(scratch_[k], s + scratch_[k + 1]);
 }
 
 void FreeFlight::wake(std::size_t i, std::int64_t s, WakeCause why) {
@@ -565,11 +568,7 @@ void FreeFlight::wake_due(std::int64_t s) {
           wake(e.disk, s, WakeCause::rebuild);
           continue;
         }
-        defer_queue_ = true;  // the queued event re-arms at the new wake
-        set_wake(e.disk, w, cause_);
-        defer_queue_ = false;
-        pair_wake_[e.disk] = pair_k_ >= kNever ? kNever : s + pair_k_;  // all its pairs, solved afresh
-        for (std::size_t k = 0; k + 1 < scratch_.size(); k += 2) limit_pair(scratch_[k], s + scratch_[k + 1]);
+        take_plan(e.disk, s, w, true);
         continue;
       }
       rebuild_list(s);
@@ -588,6 +587,10 @@ void FreeFlight::follow_list() {
   }
 }
 
+[[gnu::always_inline]] inline double FreeFlight::waking_reach(double margin_a, double v1_free) const {
+  return kDiameter + margin_a + 4.0 * setup_.dt * v1_free;
+}
+
 [[gnu::always_inline]] inline bool FreeFlight::guard_holds(std::uint32_t a, std::int64_t s) const {
   const Guard& g = guard_[a];
   if (g.step < 0) return false;
@@ -595,7 +598,7 @@ void FreeFlight::follow_list() {
   // |dr_j| <= |v_j|_1 tau + |g|_1 tau^2 / 2 on its parabola, and its reach in
   // check_free_neighbours uses |v_j|_1 <= v1 + |g|_1 tau. If what is left
   // exceeds that reach for the largest |v_j|_1, the check would wake nothing.
-  const double dt = setup_.dt, m_a = margin(a, 0.0), per_speed = 4.0 * dt;
+  const double dt = setup_.dt, m_a = margin(a, 0.0), per_speed = 4.0 * dt;  // waking_reach's terms
   const double tau = static_cast<double>(s - g.step) * dt;
   const double g1 = std::abs(setup_.g[0]) + std::abs(setup_.g[1]);
   const double left = g.clearance - (g.v1 + 0.5 * g1 * tau) * tau - m_a - per_speed * (g.v1 + g1 * tau);
@@ -604,9 +607,9 @@ void FreeFlight::follow_list() {
 }
 
 void FreeFlight::check_free_neighbours(std::uint32_t a, std::int64_t s) {
-  const double L = setup_.L, dt = setup_.dt;
+  const double L = setup_.L;
   const double xa = state_->x[a], ya = state_->y[a];
-  const double m_a = margin(a, 0.0), per_speed = 4.0 * dt;
+  const double m_a = margin(a, 0.0);
   Guard& g = guard_[a];
   double least_r2 = std::numeric_limits<double>::infinity(), v1_most = 0.0;
   for (std::uint32_t e = adj_start_[a]; e < adj_start_[a + 1]; ++e) {
@@ -616,7 +619,7 @@ void FreeFlight::check_free_neighbours(std::uint32_t a, std::int64_t s) {
     kinematics(j, s, xj, yj, vxj, vyj);
     const double rx = wrap_dx(xj - xa, L), ry = yj - ya, r2 = rx * rx + ry * ry;
     const double v1 = std::abs(vxj) + std::abs(vyj);  // |v|_1 >= |v|
-    const double reach = kDiameter + m_a + per_speed * v1;
+    const double reach = waking_reach(m_a, v1);
     if (r2 < reach * reach) {
       wake(j, s, WakeCause::near_active);
       continue;
@@ -641,7 +644,7 @@ FreeFlight::GuardAudit FreeFlight::audit_guards() const {
       double xj, yj, vxj, vyj;
       kinematics(j, s, xj, yj, vxj, vyj);
       const double rx = wrap_dx(xj - state_->x[a], setup_.L), ry = yj - state_->y[a];
-      const double reach = kDiameter + m_a + 4.0 * setup_.dt * (std::abs(vxj) + std::abs(vyj));
+      const double reach = waking_reach(m_a, std::abs(vxj) + std::abs(vyj));
       out.missed += rx * rx + ry * ry < reach * reach;
     }
   }

@@ -152,6 +152,10 @@ class FreeFlight {
   // could leave the list's reach.
   std::int64_t pair_steps(double rx, double ry, double wx, double wy) const;
   std::int64_t list_steps(std::size_t i, double x, double y, double vx, double vy, std::int64_t s) const;
+  // A flight just planned by horizon(i, s) ending at w: i's wake and pairs'
+  // least, and its pair limits to the free neighbours (scratch_). queued: i
+  // has an event queued already, which re-arms at w.
+  void take_plan(std::size_t i, std::int64_t s, std::int64_t w, bool queued);
   // A pair limit w (a step) for free disk j: into its pairs' least and its wake.
   void limit_pair(std::size_t j, std::int64_t w);
   // Disk i's own limit (own_wake_, own_cause_) flying from its state at step s.
@@ -189,6 +193,8 @@ class FreeFlight {
   // Step 2 of after_step for one active disk: wake the free neighbours it
   // comes near (and set its guard), unless its guard shows none can be near.
   bool guard_holds(std::uint32_t a, std::int64_t s) const;
+  // How near a free disk (|v|_1 = v1_free) may come to an active one with this margin before it is woken.
+  double waking_reach(double margin_a, double v1_free) const;
   [[gnu::noinline]] void check_free_neighbours(std::uint32_t a, std::int64_t s);
   double margin(std::size_t active_disk, double speed_free) const;
 
