@@ -45,7 +45,7 @@ void FreeFlight::reset() {
   own_cause_.assign(n, WakeCause::base);
   guard_.assign(n, Guard{});
   n_free_ = 0;
-  queue_ = {};
+  queue_.clear();
   full_rebuild_ = true;
   rebuild_active();
   set_frame(0.0, 0.0, state_->step);
@@ -109,14 +109,13 @@ void FreeFlight::restore() {
   is_active_.assign(n, 1);
   touched_.assign(n, 0);
   n_free_ = 0;
-  queue_ = {};
   for (std::size_t i = 0; i < n; ++i) {
     if (!free_[i]) continue;
     own_limit(i, since_[i]);  // from the state it was first computed from
     is_active_[i] = 0;
     ++n_free_;
-    queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
   }
+  refill_queue();
   full_rebuild_ = true;
   rebuild_active();
   if (list_) rebuild_adjacency();
@@ -251,10 +250,7 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   // Every free disk's wake afresh: its own limits are kept, the list's is new,
   // and of its pairs only those new to the list are solved (a pair limit
   // depends on the two parabolas alone, so the others in pair_wake_ hold).
-  // The queue holds for every free disk an event no later than its wake (an
-  // earlier one is put back at the wake when it comes up), so only wakes that
-  // moved earlier are queued, after the pass.
-  old_wake_.assign(wake_.begin(), wake_.end());
+  // The queue is refilled after the pass: one event per free disk, at its new wake.
   blocked_.assign(free_.size(), 0);
   const bool had = old_adj_start_.size() == adj_start_.size();
   for (std::size_t i = 0; i < free_.size(); ++i) {
@@ -308,8 +304,7 @@ void FreeFlight::rebuild_list(std::int64_t s) {
     set_wake(i, w, why);
   }
   defer_queue_ = false;
-  for (std::size_t i = 0; i < free_.size(); ++i)
-    if (free_[i] && wake_[i] < old_wake_[i]) queue_.push({wake_[i], static_cast<std::uint32_t>(i)});
+  refill_queue();
   for (std::size_t i = 0; i < free_.size(); ++i)
     if (free_[i] && wake_[i] <= s) wake(i, s, cause_of(i));
 }
@@ -483,7 +478,7 @@ void FreeFlight::set_wake(std::size_t i, std::int64_t w, WakeCause why) {
   if (w >= wake_[i]) return;
   wake_[i] = w;
   cause_of_[i] = static_cast<std::int8_t>(why);
-  if (!defer_queue_) queue_.push({w, static_cast<std::uint32_t>(i)});
+  if (!defer_queue_) queue_event(w, i);
 }
 
 bool FreeFlight::can_try(std::size_t i, std::int64_t s) const {
@@ -533,6 +528,16 @@ void FreeFlight::wake(std::size_t i, std::int64_t s, WakeCause why) {
   ++counters_.wakes;
 }
 
+void FreeFlight::queue_event(std::int64_t step, std::size_t i) {
+  ++counters_.queue_pushes;
+  queue_.push({step, static_cast<std::uint32_t>(i)});
+}
+
+void FreeFlight::refill_queue() {
+  queue_.refill(free_, wake_);
+  counters_.queue_pushes += static_cast<std::int64_t>(queue_.heap.size());
+}
+
 bool FreeFlight::settle_top() {
   // Each free disk has a queued event no later than its wake: events of disks
   // no longer free, or superseded by an earlier one, are dropped; an event
@@ -541,7 +546,10 @@ bool FreeFlight::settle_top() {
     const Event e = queue_.top();
     if (free_[e.disk] && wake_[e.disk] == e.step) return true;
     queue_.pop();
-    if (free_[e.disk] && wake_[e.disk] > e.step) queue_.push({wake_[e.disk], e.disk});
+    if (free_[e.disk] && wake_[e.disk] > e.step) {
+      ++counters_.queue_rearms;
+      queue_event(wake_[e.disk], e.disk);
+    }
   }
   return false;
 }

@@ -30,7 +30,8 @@
 #include <cstdint>
 #include <iterator>
 #include <limits>
-#include <queue>
+#include <algorithm>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -65,6 +66,8 @@ struct FlightCounters {
   std::int64_t clock_jumps = 0;         // jumps of the clock with no disk active
   std::int64_t list_builds = 0;         // rebuilds of the pair list by the schedule
   std::int64_t list_moves = 0;          // list events met by moving one disk's reference instead
+  std::int64_t queue_pushes = 0;        // events queued (a wake set or moved earlier, a refill after a rebuild)
+  std::int64_t queue_rearms = 0;        // stale events put back at their disk's later wake
   std::int64_t wakes_by[static_cast<std::size_t>(WakeCause::count)] = {};
 };
 
@@ -133,6 +136,8 @@ class FreeFlight {
   // touch, on their parabolas, before either is woken.
   std::size_t audit_free_pairs() const;
 
+  // For tests: events queued now (stale ones included).
+  std::size_t queued() const { return queue_.heap.size(); }
   const FlightCounters& counters() const { return counters_; }
   FlightCounters& counters() { return counters_; }
   void collect_arrays(std::vector<NamedArray>& out);
@@ -244,16 +249,43 @@ class FreeFlight {
   };
   std::vector<Guard> guard_;
   std::vector<std::uint32_t> adj_start_, adj_;  // both directions of the pair list
-  std::priority_queue<Event, std::vector<Event>, std::greater<Event>> queue_;
+  // A binary heap of events, earliest first (ties by disk). It may hold stale
+  // events (settle_top drops or re-arms them); a rebuild of the pair list,
+  // which moves most free disks' wakes later, refills it instead: one event
+  // per free disk, heapified in O(n), where re-arming each stale event would
+  // cost a pop and a push (measured: ten re-arms per event in a clustered flow).
+  struct WakeQueue {
+    std::vector<Event> heap;
+    bool empty() const { return heap.empty(); }
+    const Event& top() const { return heap.front(); }
+    void push(Event e) {
+      heap.push_back(e);
+      std::push_heap(heap.begin(), heap.end(), std::greater<Event>{});
+    }
+    void pop() {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<Event>{});
+      heap.pop_back();
+    }
+    void clear() { heap.clear(); }
+    // Exactly one event per free disk, at its wake.
+    void refill(const std::vector<std::int8_t>& free, const std::vector<std::int64_t>& wake) {
+      heap.clear();
+      for (std::size_t i = 0; i < free.size(); ++i)
+        if (free[i]) heap.push_back({wake[i], static_cast<std::uint32_t>(i)});
+      std::make_heap(heap.begin(), heap.end(), std::greater<Event>{});
+    }
+  };
+  WakeQueue queue_;
+  void queue_event(std::int64_t step, std::size_t i);  // a push, counted
+  void refill_queue();                                 // a refill, counted
   std::vector<std::uint32_t> scratch_;
-  std::vector<std::int64_t> old_wake_;  // rebuild_list's copy of wake_
   // rebuild_list's scratch: the neighbour table before the build, the free
   // disks an active one blocks, the view of every disk at the step.
   std::vector<std::uint32_t> old_adj_start_, old_adj_;
   std::vector<std::uint8_t> blocked_;
   State view_;
   std::int64_t pair_k_ = kNever;  // horizon's least pair limit (steps)
-  bool defer_queue_ = false;            // set_wake leaves the queue to rebuild_list
+  bool defer_queue_ = false;            // set_wake leaves the queue to its caller
   FlightCounters counters_;
 };
 

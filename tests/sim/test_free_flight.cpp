@@ -293,6 +293,24 @@ TEST(FreeFlight, MovedReferencesKeepEveryUnlistedPairAtLeastTheCutoffApart) {
 // reference moves: none can touch on its parabolas before one of the two is
 // woken. A rebuild solves only the pairs new to the list, so this is also
 // the test that the limits it keeps still hold.
+// A rebuild of the pair list moves most free disks' wakes later (their list
+// limit starts afresh). The queue is then refilled, one event per free disk,
+// rather than each stale event being popped and pushed back when it comes up:
+// that was ten re-arms per event pushed in the clustered fig4 state.
+TEST(FreeFlight, AListRebuildRefillsTheWakeQueueRatherThanReArmingEachEvent) {
+  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
+  run.advance(20000);
+  const sim::FreeFlight& f = *run.free_flight();
+  const sim::FlightCounters before = f.counters();
+  run.advance(50000);
+  const sim::FlightCounters& c = f.counters();
+  const std::int64_t builds = c.list_builds - before.list_builds;
+  const std::int64_t pushes = c.queue_pushes - before.queue_pushes, rearms = c.queue_rearms - before.queue_rearms;
+  ASSERT_GE(builds, 10);  // the case in question: rebuilds with most disks free
+  EXPECT_LT(rearms, pushes / 4);  // 387 against 12 234 (20 258 against 32 105 before the refill)
+  EXPECT_GE(f.queued(), f.free_count());  // every free disk has its event
+}
+
 TEST(FreeFlight, NoTwoFreeDisksCanTouchBeforeEitherWakes) {
   sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
   run.advance(20000);
