@@ -34,6 +34,8 @@ sim::Scene validated(sim::Scene s) {
   return s;
 }
 
+double disk_steps(const sim::Scene& s) { return static_cast<double>(s.n) * static_cast<double>(s.total_steps()); }
+
 EnsembleOutcome run_study(const std::string& label, const StudyOptions& o, const std::vector<Task>& tasks,
                           const std::function<Record(std::size_t)>& work) {
   RunnerOptions runner = o.runner;

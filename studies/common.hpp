@@ -55,6 +55,8 @@ T& find_or_add(std::vector<T>& items, Same same, bool& created) {
 // task's input, sim::scene_text).
 sim::Scene user_scene(const StudyOptions& o);
 sim::Scene validated(sim::Scene s);
+// A task's cost estimate for the runner (Task::cost): its disks times its steps.
+double disk_steps(const sim::Scene& s);
 // user_scene with what regimes, phase diagram and scaling share: the paper's
 // layout on n_s base disks at sin_theta and alpha, the task's seed, to t_end,
 // and no wall-clock checkpoints (a task is run again, never resumed).

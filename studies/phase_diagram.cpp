@@ -67,11 +67,13 @@ PhaseDiagramResult run_phase_diagram(const PhaseDiagramOptions& in) {
         const Spec sp{s, r, k};
         specs.push_back(sp);
         const std::string id = task_id(sp);
-        tasks.push_back({id, sim::scene_text(point_scene(o, sp, task_seed(o.study.seed, id))) +
+        const sim::Scene scene = point_scene(o, sp, task_seed(o.study.seed, id));
+        tasks.push_back({id, sim::scene_text(scene) +
                                  fmt("\n[phase_diagram]\ntrend_alpha = %.17g\ntrend_block_taus = %.17g\ntrend_blocks = %zu..%zu\n"
                                      "trend_tolerance = %.17g\n",
                                      o.trend_alpha, analysis::class_trend_options().block_taus, analysis::class_trend_options().min_blocks,
-                                     analysis::class_trend_options().max_blocks, analysis::class_trend_options().tolerance)});
+                                     analysis::class_trend_options().max_blocks, analysis::class_trend_options().tolerance),
+                         disk_steps(scene)});
       }
   PhaseDiagramResult res;
   res.options = o;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -274,6 +275,8 @@ EnsembleOutcome run_ensemble_here(const std::vector<Task>& tasks, const std::fun
       }
     pending.push_back(i);
   }
+  // Longest first: with the costs known, the workers finish close together.
+  std::stable_sort(pending.begin(), pending.end(), [&](std::size_t a, std::size_t b) { return tasks[a].cost > tasks[b].cost; });
   TaskProgress progress(options.label, options.quiet, tasks.size(), out.reused);
   std::atomic<std::size_t> next{0};  // into pending: local threads and remote ranks draw from it alike
   auto draw = [&]() -> std::optional<std::size_t> {

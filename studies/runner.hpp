@@ -19,6 +19,11 @@ namespace granflow::studies {
 struct Task {
   std::string id;     // unique within the study, file-name safe: the task file is DIR/tasks/<id>.txt
   std::string input;  // everything the result depends on (scene text, settings): its hash guards reuse
+  // An estimate of its work (disk-steps; 0: unknown). The runner starts the
+  // costliest first: a long task drawn last would leave the other workers
+  // idle at the end (the paper-size scaling study, its largest runs last,
+  // kept one of two cores idle for its last 8 minutes). Never part of the result.
+  double cost = 0.0;
 };
 
 struct RunnerOptions {
@@ -41,7 +46,8 @@ struct EnsembleOutcome {
   std::vector<std::size_t> tasks_per_rank;  // of those run now, how many each rank ran
 };
 
-// Runs work(i) for every task i whose result is not already in options.dir.
+// Runs work(i) for every task i whose result is not already in options.dir,
+// costliest first (ties in task order).
 // work must be a pure function of tasks[i] (it runs on any thread of any rank).
 // A task file whose input hash differs from the task's is refused (InputError:
 // DIR holds another study's results). An exception from work stops the study

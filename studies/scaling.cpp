@@ -142,13 +142,15 @@ ScalingResult run_scaling(const ScalingOptions& in) {
         const Spec sp{L, rho, k, n_s};
         specs.push_back(sp);
         const std::string id = task_id(sp);
-        tasks.push_back({id, sim::scene_text(run_scene(o, sp, task_seed(o.study.seed, id))) +
+        const sim::Scene scene = run_scene(o, sp, task_seed(o.study.seed, id));
+        tasks.push_back({id, sim::scene_text(scene) +
                                  fmt("\n[scaling]\nresult_format = 3\ntransient = %.17g\ndt_flux = %.17g\nreference_length = %.17g\n"
                                      "onset_window = %.17g\ncluster = %.17g %.17g %.17g %.17g %.17g %.17g\n",
                                      o.transient, o.dt_flux, o.reference_length, o.onset_window,
                                      o.cluster.density.bin_width, o.cluster.density.smoothing,
                                      o.cluster.threshold_factor, o.cluster.min_length, o.cluster.max_false_alarm,
-                                     o.cluster.height_quantile)});
+                                     o.cluster.height_quantile),
+                         disk_steps(scene)});
       }
   }
   ScalingResult res;

@@ -80,6 +80,27 @@ TEST(Runner, ResultsInTaskOrderWhateverTheThreads) {
   EXPECT_EQ(texts[0], texts[2]);
 }
 
+// Longest processing time first: on one worker the tasks run in decreasing
+// cost (ties in task order), and the results still come back in task order.
+TEST(Runner, StartsTheCostliestTasksFirst) {
+  std::vector<Task> t = tasks(6);
+  const double cost[] = {1.0, 5.0, 0.0, 5.0, 9.0, 2.0};
+  for (std::size_t i = 0; i < t.size(); ++i) t[i].cost = cost[i];
+  RunnerOptions o;
+  o.quiet = true;
+  o.jobs = 1;
+  std::vector<std::size_t> ran;
+  const auto e = run_ensemble(t, [&](std::size_t i) {
+    ran.push_back(i);
+    Record r;
+    r.set("i", static_cast<std::int64_t>(i));
+    return r;
+  }, o);
+  EXPECT_EQ(ran, (std::vector<std::size_t>{4, 1, 3, 5, 0, 2}));
+  ASSERT_EQ(e.results.size(), t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) EXPECT_EQ(e.results[i].integer("i"), static_cast<std::int64_t>(i));
+}
+
 TEST(Runner, SeedsDeriveFromStudySeedAndTaskId) {
   EXPECT_EQ(task_seed(1, "a"), task_seed(1, "a"));
   EXPECT_NE(task_seed(1, "a"), task_seed(1, "b"));
