@@ -143,16 +143,29 @@ void probe_read(const std::string& path, const std::function<void()>& read, cons
     // Wait on the pipe (the child's message, or its end) for at most 10 ms,
     // then look at the child: the watch costs nothing measurable beside a read.
     pollfd p{pipe_fd[0], POLLIN, 0};
-    if (open_pipe && poll(&p, 1, 10) > 0) {
+    if (open_pipe && poll(&p, 1, limits.poll_ms) > 0) {
       char buf[4096];
       const ssize_t r = ::read(pipe_fd[0], buf, sizeof buf);
       if (r > 0 && message.size() < kMessageLimit) message.append(buf, static_cast<std::size_t>(r));
       if (r == 0) open_pipe = false;
     } else if (!open_pipe) {
-      usleep(10000);
+      usleep(static_cast<useconds_t>(1000 * limits.poll_ms));
     }
     const pid_t w = waitpid(pid, &status, WNOHANG);
-    if (w == pid) break;
+    if (w == pid) {
+      // The child may have written its message and ended between the poll
+      // and the wait: what it wrote is all in the pipe now. Read while the
+      // pipe has data (never blocking: another fork may hold its write end).
+      pollfd q{pipe_fd[0], POLLIN, 0};
+      while (open_pipe && poll(&q, 1, 0) > 0) {
+        char buf[4096];
+        const ssize_t r = ::read(pipe_fd[0], buf, sizeof buf);
+        if (r < 0 && errno == EINTR) continue;
+        if (r > 0 && message.size() < kMessageLimit) message.append(buf, static_cast<std::size_t>(r));
+        if (r <= 0) open_pipe = false;
+      }
+      break;
+    }
     if (w < 0 && errno != EINTR) {
       close(pipe_fd[0]);
       throw RunFailure(std::string("cannot wait for the check of '") + path + "': " + std::strerror(errno));

@@ -19,6 +19,7 @@ namespace granflow::sim {
 struct ReadLimits {
   double seconds;       // wall time of the child
   std::uint64_t bytes;  // memory the child may add to what it inherited
+  int poll_ms = 10;     // the parent's watch: how long it waits on the pipe between looks at the child
 };
 /// 10 s + 1 s per 16 MiB of file, and 512 MiB + 16 x the file's size;
 /// GRANFLOW_READ_SECONDS and GRANFLOW_READ_MB override them (InputError naming

@@ -31,6 +31,27 @@ std::string bytes_of(const std::string& path) {
 const std::string kFindings = std::string(GRANFLOW_SOURCE_DIR) + "/tests/fuzz/findings/hdf5/";
 }  // namespace
 
+// The child writes its message and ends; the parent polls the pipe, then
+// looks whether the child has ended. A child that ended between the two left
+// its message unread in the pipe, and the refusal came out empty. With no
+// wait in the poll the parent spends most of its time between the two, so
+// that case is the common one here: every refusal must keep its message.
+TEST(Probe, ARefusalKeepsItsMessageWhenTheReaderEndsBetweenPollAndWait) {
+  const sim::ReadLimits busy{10.0, 512u << 20, 0};
+  int empty = 0;
+  for (int k = 0; k < 200; ++k) {
+    try {
+      sim::probe_read("f.h5", [k] {
+        usleep(static_cast<useconds_t>((k * 97) % 2000));
+        throw sim::InputError("'f.h5': damaged");
+      }, busy);
+    } catch (const sim::InputError& e) {
+      empty += std::string(e.what()) != "'f.h5': damaged";
+    }
+  }
+  EXPECT_EQ(empty, 0);
+}
+
 TEST(Probe, AReadThatReturnsPassesAndARefusalKeepsItsMessage) {
   EXPECT_NO_THROW(sim::probe_read("f.h5", [] {}));
   // The child's refusal is the caller's: same type and message, and no second
