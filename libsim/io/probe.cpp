@@ -139,15 +139,20 @@ void probe_read(const std::string& path, const std::function<void()>& read, cons
   bool open_pipe = true;
   int status = 0;
   std::string killed_for;
+  // One read of the pipe into the message; its end closes it.
+  const auto read_message = [&] {
+    char buf[4096];
+    const ssize_t r = ::read(pipe_fd[0], buf, sizeof buf);
+    if (r > 0 && message.size() < kMessageLimit) message.append(buf, static_cast<std::size_t>(r));
+    if (r == 0) open_pipe = false;
+    return r;
+  };
   while (true) {
-    // Wait on the pipe (the child's message, or its end) for at most 10 ms,
-    // then look at the child: the watch costs nothing measurable beside a read.
+    // Wait on the pipe (the child's message, or its end) for at most poll_ms
+    // (10 ms), then look at the child: the watch costs nothing measurable beside a read.
     pollfd p{pipe_fd[0], POLLIN, 0};
     if (open_pipe && poll(&p, 1, limits.poll_ms) > 0) {
-      char buf[4096];
-      const ssize_t r = ::read(pipe_fd[0], buf, sizeof buf);
-      if (r > 0 && message.size() < kMessageLimit) message.append(buf, static_cast<std::size_t>(r));
-      if (r == 0) open_pipe = false;
+      read_message();
     } else if (!open_pipe) {
       usleep(static_cast<useconds_t>(1000 * limits.poll_ms));
     }
@@ -157,13 +162,8 @@ void probe_read(const std::string& path, const std::function<void()>& read, cons
       // and the wait: what it wrote is all in the pipe now. Read while the
       // pipe has data (never blocking: another fork may hold its write end).
       pollfd q{pipe_fd[0], POLLIN, 0};
-      while (open_pipe && poll(&q, 1, 0) > 0) {
-        char buf[4096];
-        const ssize_t r = ::read(pipe_fd[0], buf, sizeof buf);
-        if (r < 0 && errno == EINTR) continue;
-        if (r > 0 && message.size() < kMessageLimit) message.append(buf, static_cast<std::size_t>(r));
-        if (r <= 0) open_pipe = false;
-      }
+      while (open_pipe && poll(&q, 1, 0) > 0)
+        if (read_message() < 0 && errno != EINTR) break;
       break;
     }
     if (w < 0 && errno != EINTR) {

@@ -27,11 +27,11 @@
 // Same scene and seed give the same bits: every decision depends on the state
 // and the step only (never on the wall clock), disks are visited in index
 // order, and the schedule's arrays go into checkpoints.
+#include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <iterator>
 #include <limits>
-#include <algorithm>
-#include <functional>
 #include <span>
 #include <vector>
 

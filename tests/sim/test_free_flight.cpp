@@ -288,11 +288,6 @@ TEST(FreeFlight, MovedReferencesKeepEveryUnlistedPairAtLeastTheCutoffApart) {
   EXPECT_GT(run.free_flight()->counters().list_moves - moves0, 50);  // references did move
 }
 
-// What the schedule's pair limits promise, audited over every pair of free
-// disks (listed or not) through a collisional flow with list rebuilds and
-// reference moves: none can touch on its parabolas before one of the two is
-// woken. A rebuild solves only the pairs new to the list, so this is also
-// the test that the limits it keeps still hold.
 // A rebuild of the pair list moves most free disks' wakes later (their list
 // limit starts afresh). The queue is then refilled, one event per free disk,
 // rather than each stale event being popped and pushed back when it comes up:
@@ -311,6 +306,11 @@ TEST(FreeFlight, AListRebuildRefillsTheWakeQueueRatherThanReArmingEachEvent) {
   EXPECT_GE(f.queued(), f.free_count());  // every free disk has its event
 }
 
+// What the schedule's pair limits promise, audited over every pair of free
+// disks (listed or not) through a collisional flow with list rebuilds and
+// reference moves: none can touch on its parabolas before one of the two is
+// woken. A rebuild solves only the pairs new to the list, so this is also
+// the test that the limits it keeps still hold.
 TEST(FreeFlight, NoTwoFreeDisksCanTouchBeforeEitherWakes) {
   sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
   run.advance(20000);
