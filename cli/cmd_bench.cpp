@@ -105,12 +105,15 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
       std::printf("  \"%s\": {\"n\": %lld, \"warmup_time\": %g, \"steps_per_repeat\": %lld, "
                   "\"step_cpu_rate\": %.6g, \"jump_cpu_rate\": %.6g, \"speedup_cpu\": %.4g, "
                   "\"stepped_share\": %.4g, \"contact_share\": %.4g, \"events_per_time\": %.6g, "
+                  "\"active_step_share\": %.4g, \"disks_per_active_step\": %.4g, "
+                  "\"tries_per_time\": %.6g, \"tries_blocked_share\": %.4g, \"tries_short_share\": %.4g, "
                   "\"list_builds_per_time\": %.6g, \"list_moves_per_time\": %.6g, \"step_contacts_per_disk_step\": %.6g, "
                   "\"jump_contacts_per_disk_step\": %.6g, \"wakes_per_time\": {",
                   a.scene.c_str(), static_cast<long long>(a.n), a.warmup_time,
                   static_cast<long long>(a.steps_per_repeat), a.cpu_median(), b.cpu_median(),
                   b.cpu_median() / a.cpu_median(), b.stepped_share, b.contact_share, b.events_per_time,
-                  b.list_builds_per_time, b.list_moves_per_time, a.contacts_per_disk_step, b.contacts_per_disk_step);
+                  b.active_step_share, b.disks_per_active_step, b.tries_per_time, b.tries_blocked_share,
+                  b.tries_short_share, b.list_builds_per_time, b.list_moves_per_time, a.contacts_per_disk_step, b.contacts_per_disk_step);
       for (std::size_t c = 0; c < b.wakes_by_per_time.size(); ++c)
         std::printf("%s\"%s\": %.6g", c ? ", " : "", sim::kWakeCauseNames[c], b.wakes_by_per_time[c]);
       std::printf("}}%s\n", r + 1 < rows.size() ? "," : "");

@@ -207,26 +207,31 @@ void FreeFlight::fill_view(State& view, std::int64_t s) const {
 }
 
 [[gnu::always_inline]] inline double FreeFlight::list_reach(double speed) const {
-  // Displacement from the build positions up to which the list stays valid for
-  // the step after this one: skin/2 less a few steps' motion.
-  return 0.5 * setup_.skin - 4.0 * speed * setup_.dt - 1e-3 * kDiameter;
+  return list_reach_of(0.5 * setup_.skin, setup_.dt, speed);
+}
+
+FreeFlight::ListCheck FreeFlight::list_check(std::int64_t s) const {
+  ListCheck c;
+  if (!list_ || list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return c;
+  c.valid = true;
+  c.L = setup_.L;
+  frame_shift(s, c.sx, c.sy);  // displacement(), its frame shift out of the loop
+  c.ux = frame_u_[0];
+  c.uy = frame_u_[1];
+  c.half_skin = 0.5 * setup_.skin;
+  c.dt = setup_.dt;
+  c.xr = list_->x_ref().data();
+  c.yr = list_->y_ref().data();
+  return c;
 }
 
 bool FreeFlight::list_due() const {
   if (!list_) return false;
-  if (list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return true;
-  const double ux = frame_u_[0], uy = frame_u_[1], L = setup_.L;
-  double shift_x, shift_y;  // displacement(), its frame shift out of the loop
-  frame_shift(state_->step, shift_x, shift_y);
+  const ListCheck c = list_check(state_->step);
+  if (!c.valid) return true;  // a list of other disks, or one built since the neighbour table
   const double *x = state_->x.data(), *y = state_->y.data(), *vx = state_->vx.data(), *vy = state_->vy.data();
-  const double *xr = list_->x_ref().data(), *yr = list_->y_ref().data();
-  for (std::uint32_t i : active_) {
-    const double dx = wrap_dx(x[i] - xr[i] - shift_x, L), dy = y[i] - yr[i] - shift_y;
-    // >= |v - u|: no square root per disk
-    const double speed = std::abs(vx[i] - ux) + std::abs(vy[i] - uy);
-    const double reach = list_reach(speed);
-    if (!(dx * dx + dy * dy < reach * reach) || reach <= 0.0) return true;  // NaN too
-  }
+  for (std::uint32_t i : active_)
+    if (c.outside(i, x[i], y[i], vx[i], vy[i])) return true;
   return false;
 }
 
@@ -489,7 +494,9 @@ bool FreeFlight::can_try(std::size_t i, std::int64_t s) const {
 void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   bool blocked = false;
   const std::int64_t w = horizon(i, s, blocked);
+  ++counters_.tries;
   if (blocked || w - s < kMinHorizon) {
+    ++(blocked ? counters_.tries_blocked : counters_.tries_short);
     retry_[i] = s + kRetryAfter;
     return;
   }
@@ -557,7 +564,10 @@ bool FreeFlight::settle_top() {
 std::int64_t FreeFlight::next_wake() { return settle_top() ? queue_.top().step : kNever; }
 
 void FreeFlight::wake_due(std::int64_t s) {
-  while (settle_top()) {
+  // Every free disk has an event queued no later than its wake, so a top
+  // after s (stale or not) means nothing is due: most steps stop at this
+  // compare, and stale events are settled only when they come up.
+  while (!queue_.empty() && queue_.top().step <= s && settle_top()) {
     const Event e = queue_.top();
     if (e.step > s) break;
     if (cause_of(e.disk) == WakeCause::list && list_) {
@@ -680,13 +690,13 @@ std::size_t FreeFlight::audit_free_pairs() const {
   return bad;
 }
 
-void FreeFlight::after_step(std::int64_t s) {
+void FreeFlight::after_step(std::int64_t s, ListState list) {
   // 1. The pair list, with every disk where it is now. With every disk active
   // the pair term keeps it by its own rule (skin/2); only the neighbour table
   // follows.
   if (n_free_ == 0 && list_) {
     follow_list();
-  } else if (list_due()) {
+  } else if (list == ListState::out || (list == ListState::unknown && list_due())) {
     rebuild_list(s);
   }
   // 2. Free disks an active one comes near.

@@ -28,6 +28,7 @@
 // and the step only (never on the wall clock), disks are visited in index
 // order, and the schedule's arrays go into checkpoints.
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <iterator>
@@ -35,6 +36,7 @@
 #include <span>
 #include <vector>
 
+#include "libsim/core/units.hpp"
 #include "libsim/forces/force_term.hpp"
 #include "libsim/integrate/integrator.hpp"
 #include "libsim/neighbor/pair_list.hpp"
@@ -64,6 +66,10 @@ struct FlightCounters {
   std::int64_t contact_disk_steps = 0;  // of those, disk-steps in contact
   std::int64_t frees = 0, wakes = 0;    // transitions
   std::int64_t clock_jumps = 0;         // jumps of the clock with no disk active
+  std::int64_t active_steps = 0;        // steps taken with at least one disk stepped
+  std::int64_t tries = 0;               // attempts to free a disk (a plan of its flight each)
+  std::int64_t tries_blocked = 0;       // of those, failed: an active disk close by, or a limit already passed
+  std::int64_t tries_short = 0;         // failed: the flight would end within kMinHorizon steps
   std::int64_t list_builds = 0;         // rebuilds of the pair list by the schedule
   std::int64_t list_moves = 0;          // list events met by moving one disk's reference instead
   std::int64_t queue_pushes = 0;        // events queued (a wake set or moved earlier, a refill after a rebuild)
@@ -114,9 +120,38 @@ class FreeFlight {
   // Rebuilds the pair list with every disk at step s, then every free disk's wake.
   void rebuild_list(std::int64_t s);
 
+  // Displacement from the build positions up to which the list stays valid for
+  // the step after this one: skin/2 less a few steps' motion.
+  static double list_reach_of(double half_skin, double dt, double speed) {
+    return half_skin - 4.0 * speed * dt - 1e-3 * kDiameter;
+  }
+  // The test of the pair list's validity for the active disks at step s,
+  // made in the caller's own pass over them (the step's wrap pass): valid is
+  // false when there is no list to test, or it is due a rebuild anyway.
+  struct ListCheck {
+    bool valid = false;
+    double L = 0, sx = 0, sy = 0, ux = 0, uy = 0, half_skin = 0, dt = 0;
+    const double *xr = nullptr, *yr = nullptr;
+    // Disk i (at x, y with v) has left the list's reach, or its numbers are bad.
+    bool outside(std::size_t i, double x, double y, double vx, double vy) const {
+      if (!valid) return false;
+      double dx = x - xr[i] - sx;  // wrap_dx in free_flight.cpp: the same arithmetic
+      dx = dx > 0.5 * L ? dx - L : dx;
+      dx = dx < -0.5 * L ? dx + L : dx;
+      const double dy = y - yr[i] - sy;
+      const double speed = std::abs(vx - ux) + std::abs(vy - uy);  // >= |v - u|: no square root per disk
+      const double reach = list_reach_of(half_skin, dt, speed);
+      return !(dx * dx + dy * dy < reach * reach) || reach <= 0.0;  // NaN too
+    }
+  };
+  ListCheck list_check(std::int64_t s) const;
+  // What the caller's pass found: unknown (after_step tests the list itself),
+  // an active disk out of the list's reach, or every one within it.
+  enum class ListState { unknown, out, within };
+
   // After the step to s: wake free disks that an active one approaches, then
   // those whose wake step has come, then free the active disks that can fly.
-  void after_step(std::int64_t s);
+  void after_step(std::int64_t s, ListState list = ListState::unknown);
   // after_step when no disk is free and every disk touched something: only
   // the neighbour table follows the pair term's own rebuilds.
   void follow_list();

@@ -65,11 +65,19 @@ void add_shares(const Run& run, const FlightCounters& before, std::int64_t steps
   const double all = static_cast<double>(out.n) * static_cast<double>(steps_timed);
   out.stepped_share = static_cast<double>(now.active_disk_steps - before.active_disk_steps) / all;
   out.contact_share = static_cast<double>(now.contact_disk_steps - before.contact_disk_steps) / all;
+  const auto active_steps = static_cast<double>(now.active_steps - before.active_steps);
+  out.active_step_share = active_steps / static_cast<double>(steps_timed);
+  out.disks_per_active_step =
+      active_steps > 0 ? static_cast<double>(now.active_disk_steps - before.active_disk_steps) / active_steps : 0.0;
   const double time = static_cast<double>(steps_timed) * run.scene().dt;
   out.events_per_time = static_cast<double>(now.frees + now.wakes - before.frees - before.wakes) / time;
   out.wakes_by_per_time.clear();
   for (std::size_t c = 0; c < std::size(now.wakes_by); ++c)
     out.wakes_by_per_time.push_back(static_cast<double>(now.wakes_by[c] - before.wakes_by[c]) / time);
+  const auto tries = static_cast<double>(now.tries - before.tries);
+  out.tries_per_time = tries / time;
+  out.tries_blocked_share = tries > 0 ? static_cast<double>(now.tries_blocked - before.tries_blocked) / tries : 0.0;
+  out.tries_short_share = tries > 0 ? static_cast<double>(now.tries_short - before.tries_short) / tries : 0.0;
   out.list_builds_per_time = static_cast<double>(now.list_builds - before.list_builds) / time;
   out.list_moves_per_time = static_cast<double>(now.list_moves - before.list_moves) / time;
 }

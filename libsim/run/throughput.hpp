@@ -25,6 +25,14 @@ struct Throughput {
   double stepped_share = 1.0;   // disk-steps integrated by stepping, of all
   double contact_share = -1.0;  // disk-steps in contact, of all (-1: not counted, step mode)
   double events_per_time = 0.0; // frees + wakes per unit of simulated time
+  // Steps with at least one disk stepped, of all steps (the others the clock
+  // jumps over), and the disks stepped in each of them on average: what a
+  // step's fixed cost is spread over.
+  double active_step_share = 1.0;
+  double disks_per_active_step = 0.0;
+  // Attempts to free a disk per unit time, and the shares that failed because
+  // an active disk was close (blocked) or the flight would have been too short.
+  double tries_per_time = 0.0, tries_blocked_share = 0.0, tries_short_share = 0.0;
   // Contacts (base and pairs) per disk-step over the timed windows, in either
   // mode: a dense flow is bistable, and two windows that differ in it differ
   // in work for reasons of physics, not of the engine.

@@ -132,6 +132,15 @@ TEST(FreeFlight, InDiluteFlowFewDiskStepsAreStepped) {
   const double all = 20.0 * static_cast<double>(run.state().step);
   EXPECT_LT(static_cast<double>(c.active_disk_steps), 0.25 * all);
   EXPECT_LE(c.contact_disk_steps, c.active_disk_steps);
+  // What the bench reads off the counters: every step the clock did not jump
+  // over stepped between one and all 20 disks, and every try either freed
+  // its disk or failed for one of the two reasons counted.
+  EXPECT_GT(c.active_steps, 0);
+  EXPECT_LT(c.active_steps, run.state().step);
+  EXPECT_GE(c.active_disk_steps, c.active_steps);
+  EXPECT_LE(c.active_disk_steps, 20 * c.active_steps);
+  EXPECT_GT(c.tries_blocked + c.tries_short, 0);
+  EXPECT_EQ(c.tries, c.frees + c.tries_blocked + c.tries_short);
 }
 
 namespace {
