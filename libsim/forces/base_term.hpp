@@ -58,14 +58,25 @@ class BaseTerm final : public ForceTerm {
     const double spacing = base_.spacing();
     const double xi = s.x[i];
     const std::int64_t k0 = base_.left_of(xi);
+    // Below the bumps' tops most disks still touch neither glued disk (a
+    // dense flow hops over them): both distances first, and such a disk
+    // costs only them and the history's reset.
+    const double ry = -yi;
+    double rxs[2], r2s[2];
+    for (int c = 0; c < 2; ++c) {
+      rxs[c] = static_cast<double>(k0 + c) * spacing - xi;  // r_ij = r_glued - r_i
+      r2s[c] = rxs[c] * rxs[c] + ry * ry;
+    }
+    if (!(r2s[0] < kDiameter * kDiameter) && !(r2s[1] < kDiameter * kDiameter)) {
+      if constexpr (Law::kHistory) key_[2 * i] = key_[2 * i + 1] = -1;
+      return;  // nothing added: the sums stay as they are (x + 0 is x)
+    }
     double fx = 0.0, fy = 0.0, torque = 0.0;
     [[maybe_unused]] double u_new[2] = {0.0, 0.0};
     [[maybe_unused]] bool touched[2] = {false, false};
     bool any = false;
     for (int c = 0; c < 2; ++c) {
-      const double rx = static_cast<double>(k0 + c) * spacing - xi;  // r_ij = r_glued - r_i
-      const double ry = -yi;
-      const double r2 = rx * rx + ry * ry;
+      const double rx = rxs[c], r2 = r2s[c];
       if (r2 >= kDiameter * kDiameter) continue;
       double u = 0.0;
       [[maybe_unused]] int key = 0;
