@@ -35,92 +35,42 @@ void Gear3::start() {
   }
 }
 
-// One body per step half and per disk, shared by the all-disk loops (channel
-// by channel, which vectorise) and the index loops (disk by disk, every
-// channel of a disk at once: a few active disks cost one pass, not one per
-// channel), so a disk gets the same bits either way.
-namespace {
-struct Predictor {
-  double dt, h2, h3;
-  explicit Predictor(double step) : dt(step), h2(step * step / 2.0), h3(step * step * step / 6.0) {}
-  // Taylor (Pascal-triangle) predictor; FLOPS: 10
-  void operator()(double* __restrict q, double* __restrict v, double* __restrict a, const double* __restrict j,
-                  std::size_t i) const {
-    q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
-    v[i] += dt * a[i] + h2 * j[i];
-    a[i] += dt * j[i];
-  }
-};
-struct Corrector {
-  double kq, kv, kj;
-  explicit Corrector(double dt) : kq(c0 * dt * dt / 2.0), kv(c1 * dt / 2.0), kj(c3 * 3.0 / dt) {}
-  // FLOPS: 7
-  void operator()(double* __restrict q, double* __restrict v, const double* __restrict a_new, double* __restrict a,
-                  double* __restrict j, std::size_t i) const {
-    const double da = a_new[i] - a[i];
-    q[i] += kq * da;
-    v[i] += kv * da;
-    a[i] = a_new[i];
-    j[i] += kj * da;
-  }
-};
-}  // namespace
-
+// One body per step half, shared by the all-disk loop (which vectorises) and
+// the index loop, so a disk gets the same bits either way.
 void Gear3::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 void Gear3::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 
 void Gear3::predict(double dt, const DiskRange& disks) {
-  const Predictor p(dt);
-  const std::size_t nc = channels_.size();
-  if (disks.is_all() || nc > 3) {
-    for (std::size_t c = 0; c < nc; ++c) {
-      double* __restrict q = channels_[c].q;
-      double* __restrict v = channels_[c].v;
-      double* __restrict a = a_[c].data();
-      const double* __restrict j = j_[c].data();
-      disks.for_each([&](std::size_t i) { p(q, v, a, j, i); });
-    }
-    return;
+  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    double* __restrict q = channels_[c].q;
+    double* __restrict v = channels_[c].v;
+    double* __restrict a = a_[c].data();
+    const double* __restrict j = j_[c].data();
+    disks.for_each([&](std::size_t i) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
+      q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
+      v[i] += dt * a[i] + h2 * j[i];
+      a[i] += dt * j[i];
+    });
   }
-  double *q[3], *v[3], *a[3];
-  const double* j[3];
-  for (std::size_t c = 0; c < nc; ++c) {
-    q[c] = channels_[c].q;
-    v[c] = channels_[c].v;
-    a[c] = a_[c].data();
-    j[c] = j_[c].data();
-  }
-  disks.for_each([&](std::size_t i) {
-    for (std::size_t c = 0; c < nc; ++c) p(q[c], v[c], a[c], j[c], i);
-  });
 }
 
 void Gear3::correct(double dt, const DiskRange& disks) {
-  const Corrector k(dt);
-  const std::size_t nc = channels_.size();
-  if (disks.is_all() || nc > 3) {
-    for (std::size_t c = 0; c < nc; ++c) {
-      double* __restrict q = channels_[c].q;
-      double* __restrict v = channels_[c].v;
-      const double* __restrict a_new = channels_[c].a;
-      double* __restrict a = a_[c].data();
-      double* __restrict j = j_[c].data();
-      disks.for_each([&](std::size_t i) { k(q, v, a_new, a, j, i); });
-    }
-    return;
+  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    double* __restrict q = channels_[c].q;
+    double* __restrict v = channels_[c].v;
+    const double* __restrict a_new = channels_[c].a;
+    double* __restrict a = a_[c].data();
+    double* __restrict j = j_[c].data();
+    disks.for_each([&](std::size_t i) {  // FLOPS: 7
+      const double da = a_new[i] - a[i];
+      q[i] += kq * da;
+      v[i] += kv * da;
+      a[i] = a_new[i];
+      j[i] += kj * da;
+    });
   }
-  double *q[3], *v[3], *a[3], *j[3];
-  const double* a_new[3];
-  for (std::size_t c = 0; c < nc; ++c) {
-    q[c] = channels_[c].q;
-    v[c] = channels_[c].v;
-    a_new[c] = channels_[c].a;
-    a[c] = a_[c].data();
-    j[c] = j_[c].data();
-  }
-  disks.for_each([&](std::size_t i) {
-    for (std::size_t c = 0; c < nc; ++c) k(q[c], v[c], a_new[c], a[c], j[c], i);
-  });
 }
 
 bool Gear3::in_free_flight(std::size_t i, std::span<const double> g, double dt) const {
