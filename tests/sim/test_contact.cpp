@@ -183,3 +183,22 @@ TEST(ObliqueCollision, CoulombCapAndSpinSigns) {
   EXPECT_GT(s.omega[1], 0.0);
   EXPECT_DOUBLE_EQ(s.omega[0], s.omega[1]);
 }
+
+// A disk right above a glued disk's centre, where the index of the glued disk
+// left of it changes (the base term finds it by a product with 1/spacing):
+// the same push from either side and on the centre, to round-off.
+TEST(Contact, ADiskOverAGluedDisksCentreIsPushedTheSameFromEitherSide) {
+  sim::Run run(test::scene({"scene.n=1", "effects.gravity=off", "effects.friction=off", "initial.layout=list",
+                            "initial.x=3", "initial.y=2", "initial.v=0"}));
+  const double centre = 5 * run.scene().base().spacing();
+  const double overlap = 0.05, push = Coefficients{}.k_n * overlap;  // F_n n / m, straight up
+  for (double x : {std::nextafter(centre, 0.0), centre, std::nextafter(centre, 10.0), centre - 1e-9, centre + 1e-9}) {
+    sim::State s = run.state();
+    s.x[0] = x;
+    s.y[0] = 1.0 - overlap;
+    s.vx[0] = s.vy[0] = 0.0;
+    run.adopt(s);
+    EXPECT_NEAR(run.accel().ay[0], push, 1e-12 * push) << "x - centre = " << x - centre;
+    EXPECT_NEAR(run.accel().ax[0], 0.0, 1e-6 * push) << "x - centre = " << x - centre;
+  }
+}
