@@ -145,6 +145,15 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
     for (double w : b.wakes_by_per_time) std::printf(" %11.4g", w);
     std::printf(" %11.4g %11.4g\n", b.list_builds_per_time, b.list_moves_per_time);
   }
+  // What a step's fixed cost is spread over, and what the tries to free cost.
+  std::printf("\nactive steps: steps with a disk stepped (the clock jumps over the others); disks/step: disks\n"
+              "stepped in each; tries/t: attempts to free a disk per unit time (each plans a flight), and the\n"
+              "shares that failed: an active disk close by (blocked) or a flight under %lld steps (short)\n",
+              static_cast<long long>(sim::FreeFlight::kMinHorizon));
+  std::printf("%-12s %12s %10s %11s %9s %9s\n", "scene", "active steps", "disks/step", "tries/t", "blocked", "short");
+  for (const auto& [a, b] : rows)
+    std::printf("%-12s %11.2f%% %10.3g %11.4g %8.1f%% %8.1f%%\n", b.scene.c_str(), 100.0 * b.active_step_share,
+                b.disks_per_active_step, b.tries_per_time, 100.0 * b.tries_blocked_share, 100.0 * b.tries_short_share);
   return 0;
 }
 

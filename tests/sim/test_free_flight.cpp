@@ -18,6 +18,7 @@
 #include "libsim/core/random.hpp"
 #include "libsim/run/flight_bounds.hpp"
 #include "libsim/run/run.hpp"
+#include "libsim/run/throughput.hpp"
 #include "scenes.hpp"
 
 using namespace granflow;
@@ -141,6 +142,26 @@ TEST(FreeFlight, InDiluteFlowFewDiskStepsAreStepped) {
   EXPECT_LE(c.active_disk_steps, 20 * c.active_steps);
   EXPECT_GT(c.tries_blocked + c.tries_short, 0);
   EXPECT_EQ(c.tries, c.frees + c.tries_blocked + c.tries_short);
+}
+
+// The bench's shares are the counters' ratios over its timed windows: the
+// disk-steps stepped are the steps with a disk stepped times the disks in
+// each, and the failed tries a part of all tries.
+TEST(FreeFlight, TheBenchSharesAreTheCountersOverItsWindows) {
+  sim::Run warm(with_mode(kFlow, "step"));
+  warm.advance(100000);
+  const auto [a, b] = sim::measure_step_and_jump(warm.scene(), warm.state(), 50000, 2);
+  EXPECT_EQ(a.stepped_share, 1.0);  // stepping: every disk, every step
+  EXPECT_GT(b.active_step_share, 0.0);
+  EXPECT_LT(b.active_step_share, 1.0);
+  EXPECT_GE(b.disks_per_active_step, 1.0);
+  EXPECT_LE(b.disks_per_active_step, 20.0);
+  EXPECT_NEAR(b.stepped_share, b.active_step_share * b.disks_per_active_step / 20.0, 1e-12);
+  EXPECT_LE(b.contact_share, b.stepped_share);
+  EXPECT_GT(b.tries_per_time, 0.0);
+  EXPECT_GE(b.tries_blocked_share, 0.0);
+  EXPECT_GE(b.tries_short_share, 0.0);
+  EXPECT_LT(b.tries_blocked_share + b.tries_short_share, 1.0);  // some tries freed their disk
 }
 
 namespace {
