@@ -145,14 +145,16 @@ void Run::compute_forces(std::int64_t step_index) {
 }
 
 void Run::step_to(std::int64_t limit) {
-  if (!jump_) {
-    step_all();
-    return;
-  }
   // Nothing between steps needs the run loop before `limit` (its samples,
   // checks and checkpoints are all at the multiples `limit` stops at), so the
-  // steps up to it are taken here: a step with one disk active costs little
-  // more than the loop's own bookkeeping did.
+  // steps up to it are taken here, in either mode: a step of a few disks, or
+  // of a small box stepped whole, costs little more than the loop's own
+  // bookkeeping (the next multiple of each interval) did.
+  if (!jump_) {
+    do step_all();
+    while (state_.step < limit);
+    return;
+  }
   do step_active(limit);
   while (state_.step < limit);
 }
@@ -308,6 +310,7 @@ RunEnd Run::run(std::span<RunSink* const> sinks, const std::function<void(double
   const std::int64_t c_every = scene_.checkpoint_every > 0 ? scene_.every_steps(scene_.checkpoint_every) : 0;
   const std::int64_t t_every = scene_.thermo_every > 0 ? scene_.every_steps(scene_.thermo_every) : 0;
   constexpr std::int64_t kHealthEvery = 1000;
+  constexpr std::int64_t kClockEvery = 4096;  // the wall clock is read at these multiples only
   const std::int64_t below_from = std::llround(scene_.stop_below_after / scene_.dt);
   const double wall_every = scene_.checkpoint_wall;
   auto last_report = std::chrono::steady_clock::now(), last_checkpoint = last_report;
@@ -328,7 +331,7 @@ RunEnd Run::run(std::span<RunSink* const> sinks, const std::function<void(double
     const std::int64_t before = state_.step;
     const std::int64_t limit =
         std::min({total, next_multiple(before, e_every), next_multiple(before, s_every), next_multiple(before, c_every),
-                  next_multiple(before, kHealthEvery), next_multiple(before, t_every)});
+                  next_multiple(before, kHealthEvery), next_multiple(before, t_every), next_multiple(before, kClockEvery)});
     step_to(limit);
     const std::int64_t s = state_.step;
     if (s / kHealthEvery != before / kHealthEvery || s == total) check_health();
@@ -344,7 +347,7 @@ RunEnd Run::run(std::span<RunSink* const> sinks, const std::function<void(double
     }
     if (end_ != RunEnd::running) break;
     bool checkpoint_now = sink && c_every && s % c_every == 0;
-    if ((s >> 12) != (before >> 12)) {  // the clock is read every 4096 steps only
+    if (s % kClockEvery == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (progress && now - last_report > std::chrono::milliseconds(500)) {
         progress(static_cast<double>(s) / static_cast<double>(total));

@@ -93,8 +93,8 @@ class Run {
 
  private:
   void compute_forces(std::int64_t step_index);
-  // Stepping: one step; with free-flight jumps, every step up to `limit`
-  // (the clock jumping where no disk is active).
+  // Every step up to `limit` (with free-flight jumps, the clock jumping
+  // where no disk is active).
   void step_to(std::int64_t limit);
   void step_all();
   void step_active(std::int64_t limit);
