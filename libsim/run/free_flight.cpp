@@ -12,11 +12,6 @@ namespace granflow::sim {
 
 namespace {
 
-double wrap_dx(double dx, double L) {
-  dx = dx > 0.5 * L ? dx - L : dx;
-  return dx < -0.5 * L ? dx + L : dx;
-}
-
 // Any x difference folded into [-L/2, L/2] (a frame's drift may exceed L).
 double fold_dx(double dx, double L) { return dx - L * std::nearbyint(dx / L); }
 

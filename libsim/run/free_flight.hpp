@@ -120,6 +120,11 @@ class FreeFlight {
   // Rebuilds the pair list with every disk at step s, then every free disk's wake.
   void rebuild_list(std::int64_t s);
 
+  // An x difference of two disks in (-L, L) to the nearest image.
+  static double wrap_dx(double dx, double L) {
+    dx = dx > 0.5 * L ? dx - L : dx;
+    return dx < -0.5 * L ? dx + L : dx;
+  }
   // Displacement from the build positions up to which the list stays valid for
   // the step after this one: skin/2 less a few steps' motion.
   static double list_reach_of(double half_skin, double dt, double speed) {
@@ -135,10 +140,7 @@ class FreeFlight {
     // Disk i (at x, y with v) has left the list's reach, or its numbers are bad.
     bool outside(std::size_t i, double x, double y, double vx, double vy) const {
       if (!valid) return false;
-      double dx = x - xr[i] - sx;  // wrap_dx in free_flight.cpp: the same arithmetic
-      dx = dx > 0.5 * L ? dx - L : dx;
-      dx = dx < -0.5 * L ? dx + L : dx;
-      const double dy = y - yr[i] - sy;
+      const double dx = wrap_dx(x - xr[i] - sx, L), dy = y - yr[i] - sy;
       const double speed = std::abs(vx - ux) + std::abs(vy - uy);  // >= |v - u|: no square root per disk
       const double reach = list_reach_of(half_skin, dt, speed);
       return !(dx * dx + dy * dy < reach * reach) || reach <= 0.0;  // NaN too
