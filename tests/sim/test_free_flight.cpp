@@ -144,6 +144,24 @@ TEST(FreeFlight, InDiluteFlowFewDiskStepsAreStepped) {
   EXPECT_EQ(c.tries, c.frees + c.tries_blocked + c.tries_short);
 }
 
+// The run loop takes the steps up to the next sample in one call, in either
+// mode: the same steps, in the same order, as stepping one at a time, and
+// the samples at their steps.
+TEST(FreeFlight, TheRunLoopsChunksAreTheStepsOneByOne) {
+  for (const char* mode : {"step", "jump"}) {
+    std::vector<std::string> sets = kFlow;
+    sets.push_back("output.energy_every=0.7");
+    sim::Run chunked(with_mode(sets, mode)), one_by_one(with_mode(sets, mode));
+    chunked.run(nullptr, {});
+    while (one_by_one.state().step < chunked.state().step) one_by_one.step();
+    EXPECT_TRUE(same_bits(chunked.state(), one_by_one.state())) << mode;
+    const auto& steps = chunked.energy().step;
+    ASSERT_EQ(steps.size(), 44u) << mode;  // t = 0, 0.7, ..., 29.4, and the end at 30
+    for (std::size_t k = 0; k + 1 < steps.size(); ++k) EXPECT_EQ(steps[k], static_cast<std::int64_t>(7000 * k)) << mode;
+    EXPECT_EQ(steps.back(), 300000) << mode;
+  }
+}
+
 // The bench's shares are the counters' ratios over its timed windows: the
 // disk-steps stepped are the steps with a disk stepped times the disks in
 // each, and the failed tries a part of all tries.
