@@ -150,12 +150,7 @@ void Run::step_to(std::int64_t limit) {
   // steps up to it are taken here, in either mode: a step of a few disks, or
   // of a small box stepped whole, costs little more than the loop's own
   // bookkeeping (the next multiple of each interval) did.
-  if (!jump_) {
-    do step_all();
-    while (state_.step < limit);
-    return;
-  }
-  do step_active(limit);
+  do jump_ ? step_active(limit) : step_all();
   while (state_.step < limit);
 }
 
@@ -334,7 +329,7 @@ RunEnd Run::run(std::span<RunSink* const> sinks, const std::function<void(double
                   next_multiple(before, kHealthEvery), next_multiple(before, t_every), next_multiple(before, kClockEvery)});
     step_to(limit);
     const std::int64_t s = state_.step;
-    if (s / kHealthEvery != before / kHealthEvery || s == total) check_health();
+    if (s % kHealthEvery == 0 || s == total) check_health();
     if (s % e_every == 0 || s == total) {
       energy_.record(state(), time());
       const double E = energy_.mean_E.back();

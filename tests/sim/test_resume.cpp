@@ -16,10 +16,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// About 1.6 s of work on a quiet machine (kills come at most 1 s in), checkpointed every 20 time units.
-// Long enough (about 2.5 s of CPU here) that a kill 1 s after the start lands
-// mid-run with room to spare on a faster machine or engine: at t_end = 800
-// the run took 1.0 s, and the late kill raced its end.
+// About 2.5 s of work on a quiet machine, checkpointed every 20 time units:
+// a kill 1 s after the start lands mid-run with room to spare on a faster
+// machine or engine (at t_end = 800 the run took 1.0 s, and the late kill
+// raced its end).
 const std::string kScene =
     "--set scene.rho=1.0 --set scene.t_end=2000 --set output.checkpoint_every=20 --set output.snapshot_every=7 "
     "--set output.track=1,5 -q";
