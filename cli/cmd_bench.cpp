@@ -40,6 +40,13 @@ const std::vector<BenchScene>& bench_scenes() {
   return s;
 }
 
+// The user's --set keys, as the tables' headings name them.
+std::string sets_note(const std::vector<std::string>& sets) {
+  std::string s;
+  for (const auto& k : sets) s += (s.empty() ? "; with --set " : ", ") + k;
+  return s;
+}
+
 // The free-flight table: each scene stepped and with jumps from one
 // configuration (its own warm-up), windows interleaved.
 struct FlightScene {
@@ -77,12 +84,14 @@ const std::vector<FlightScene>& flight_scenes() {
   return s;
 }
 
-int bench_free_flight(int repeats, const std::vector<std::string>& only, bool json) {
+int bench_free_flight(int repeats, const std::vector<std::string>& only, const std::vector<std::string>& user_sets,
+                      bool json) {
   std::vector<std::pair<sim::Throughput, sim::Throughput>> rows;
   for (const auto& b : flight_scenes()) {
     if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
     std::vector<std::string> sets = b.sets;
     sets.push_back(std::string("scene.name=") + b.name);
+    sets.insert(sets.end(), user_sets.begin(), user_sets.end());  // the user's keys win
     if (b.state) {
       const std::string path = stored_state(b.state);
       if (path.empty()) {
@@ -121,8 +130,8 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, bool js
     std::printf("}\n");
     return 0;
   }
-  std::printf("granflow %s (%s), one core, median of %d interleaved windows per mode\n\n", kVersion, kGitCommit,
-              repeats);
+  std::printf("granflow %s (%s), one core, median of %d interleaved windows per mode%s\n\n", kVersion, kGitCommit,
+              repeats, sets_note(user_sets).c_str());
   std::printf("%-12s %5s %8s %12s %12s %8s %9s %9s %11s %9s %9s\n", "scene", "n", "from t", "step mps/s",
               "jump mps/s", "jump/step", "stepped", "contact", "events/t", "c/ds step", "c/ds jump");
   for (const auto& [a, b] : rows)
@@ -164,12 +173,15 @@ int cmd_bench(const std::vector<std::string>& args) {
   int repeats = 5;
   long long steps = 20000;
   double warmup = 20.0;
-  std::vector<std::string> only;
+  std::vector<std::string> only, sets;
   opts.add_options()("help,h", "this help")("json", "print JSON: one object per scene, keyed by name")(
       "repeats", po::value(&repeats), "timed windows per scene (median reported; default 5)")(
       "steps", po::value(&steps), "steps per timed window (default 20000)")(
       "warmup", po::value(&warmup), "simulated time before timing starts (default 20)")(
       "only", po::value(&only)->composing(), "bench only these scenes (repeatable)")(
+      "set", po::value(&sets)->composing(),
+      "a scene key for every bench scene, after the scene's own: section.key=value (repeatable), "
+      "e.g. --only dense_flow --set scene.sin_theta=0.4 for another point of the phase diagram")(
       "free-flight", "the free-flight table: each scene stepped and with jumps (numerics.free_flight), "
                      "interleaved, with the share of disk-steps stepped and in contact");
   const po::variables_map vm = parse_command_line(args, opts);
@@ -184,7 +196,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   if (steps < 1) throw sim::InputError("--steps " + std::to_string(steps) + ": must be at least 1");
   if (!(warmup >= 0)) throw sim::InputError("--warmup " + std::to_string(warmup) + ": must be >= 0");
   const bool json = vm.count("json") > 0;
-  if (vm.count("free-flight")) return bench_free_flight(repeats, only, json);
+  if (vm.count("free-flight")) return bench_free_flight(repeats, only, sets, json);
 
   // The fig4 variants are timed on one configuration: fig4 warmed up to
   // t = warmup, so the table shows what each effect costs on the same disks
@@ -193,16 +205,19 @@ int cmd_bench(const std::vector<std::string>& args) {
   std::optional<sim::State> warm;
   for (const auto& b : bench_scenes()) {
     if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
-    std::vector<std::string> sets = b.sets;
-    sets.push_back(std::string("scene.name=") + b.name);
-    const sim::Scene scene = sim::parse_scene_text("", b.name, sets);
+    std::vector<std::string> scene_sets = b.sets;
+    scene_sets.push_back(std::string("scene.name=") + b.name);
+    scene_sets.insert(scene_sets.end(), sets.begin(), sets.end());
+    const sim::Scene scene = sim::parse_scene_text("", b.name, scene_sets);
     if (!json) std::fprintf(stderr, "bench %s ...\n", b.name);
     if (scene.n < 10) {  // a lone disk steps so fast that a window of `steps` is too short to time
       results.push_back(sim::measure_throughput(scene, warmup, steps * 100, repeats));
       continue;
     }
     if (!warm) {
-      sim::Run fig4(sim::parse_scene_text("", "fig4", bench_scenes().front().sets));
+      std::vector<std::string> warm_sets = bench_scenes().front().sets;
+      warm_sets.insert(warm_sets.end(), sets.begin(), sets.end());  // the warm-up under the user's keys too
+      sim::Run fig4(sim::parse_scene_text("", "fig4", warm_sets));
       fig4.advance(std::llround(warmup / fig4.scene().dt));
       warm = fig4.state();
     }
@@ -223,8 +238,8 @@ int cmd_bench(const std::vector<std::string>& args) {
     }
     std::printf("}\n");
   } else {
-    std::printf("granflow %s (%s), one core, median of %d windows after t = %g of warm-up\n\n", kVersion, kGitCommit,
-                repeats, warmup);
+    std::printf("granflow %s (%s), one core, median of %d windows after t = %g of warm-up%s\n\n", kVersion, kGitCommit,
+                repeats, warmup, sets_note(sets).c_str());
     std::printf("%-16s %6s %14s %14s %10s\n", "scene", "n", "mps/s (wall)", "mps/s (cpu)", "vs first");
     for (const auto& t : results)
       std::printf("%-16s %6lld %14.3e %14.3e %10.2f\n", t.scene.c_str(), static_cast<long long>(t.n), t.median(),

@@ -35,6 +35,7 @@ void FreeFlight::reset() {
   is_active_.assign(n, 1);
   touched_.assign(n, 0);
   retry_.assign(n, 0);
+  tries_from_ = 0;
   cause_of_.assign(n, 0);
   own_wake_.assign(n, kNever);
   own_cause_.assign(n, WakeCause::base);
@@ -77,6 +78,7 @@ void FreeFlight::frame_shift(std::int64_t s, double& sx, double& sy) const {
 void FreeFlight::restore() {
   const std::size_t n = state_->size();
   if (retry_.size() != n) retry_.assign(n, 0);
+  tries_from_ = 0;  // a window restored lives on in retry_ alone: every try is looked at, and fails until its end
   own_wake_.assign(n, kNever);
   own_cause_.assign(n, WakeCause::base);
   guard_.assign(n, Guard{});
@@ -700,9 +702,10 @@ void FreeFlight::after_step(std::int64_t s, ListState list) {
       if (is_active_[a] && !guard_holds(a, s)) check_free_neighbours(a, s);
   // 3. Wakes that are due.
   wake_due(s);
-  // 4. Active disks that can fly.
-  for (std::uint32_t i : active_)
-    if (can_try(i, s)) try_free(i, s);
+  // 4. Active disks that can fly (none inside a dense window: each one's retry is its end).
+  if (s >= tries_from_)
+    for (std::uint32_t i : active_)
+      if (can_try(i, s)) try_free(i, s);
   if (active_dirty_) rebuild_active();
   // 5. A dense flow is cheaper stepped whole.
   const std::size_t n = free_.size();
@@ -714,6 +717,7 @@ void FreeFlight::step_all_for_a_while(std::int64_t s) {
     if (free_[i]) wake(i, s, WakeCause::dense);
   const std::int64_t next = (s / kDenseSteps + 1) * kDenseSteps;
   for (auto& r : retry_) r = std::max(r, next);
+  tries_from_ = next;
   rebuild_active();
 }
 

@@ -254,6 +254,10 @@ class FreeFlight {
   // of the list solves only the pairs new to it (checkpointed).
   std::vector<std::int64_t> pair_wake_;
   std::vector<std::int64_t> retry_;   // step of the next attempt to free it (checkpointed)
+  // No try can succeed before this step: the end of a dense window, which
+  // every retry_ holds too. Not checkpointed (0 after a restore: the tries
+  // are only looked at, and fail, until the window's end).
+  std::int64_t tries_from_ = 0;
   std::vector<double> frame_u_{0.0, 0.0};        // the pair list's frame: drift velocity (checkpointed)
   std::vector<std::int64_t> frame_step_{0};      // and the step it was set (checkpointed)
   // What sets wake_ (a WakeCause; checkpointed: a list event rebuilds the list

@@ -200,9 +200,12 @@ void Run::step_active(std::int64_t limit) {
     std::uint8_t* touched = flight_.touched();
     const auto& g = flight_.setup().g;
     std::int64_t in_contact = 0;
-    for (std::size_t i = 0, n = state_.size(); i < n; ++i) {
-      touched[i] = accel_.ax[i] != g[0] || accel_.ay[i] != g[1];
-      in_contact += touched[i];
+    const double *ax = accel_.ax.data(), *ay = accel_.ay.data();
+    const double g0 = g[0], g1 = g[1];
+    for (std::size_t i = 0, n = state_.size(); i < n; ++i) {  // no branch: the loop vectorises
+      const std::uint8_t t = static_cast<std::uint8_t>((ax[i] != g0) | (ay[i] != g1));
+      touched[i] = t;
+      in_contact += t;
     }
     auto& c = flight_.counters();
     ++c.active_steps;

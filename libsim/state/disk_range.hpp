@@ -13,14 +13,22 @@ struct DiskRange {
   const std::uint32_t* index = nullptr;  // null: every disk 0 .. count-1
   std::size_t count = 0;
 
+  static constexpr std::size_t kFew = 8;
+  static constexpr std::uint32_t kFirst[kFew] = {0, 1, 2, 3, 4, 5, 6, 7};
+
   static DiskRange all(std::size_t n) { return {nullptr, n}; }
   static DiskRange of(std::span<const std::uint32_t> list) { return {list.data(), list.size()}; }
   bool is_all() const { return index == nullptr; }
 
   template <class F>
   void for_each(F&& f) const {
-    if (index == nullptr) {
+    if (index == nullptr && count >= kFew) {
       for (std::size_t i = 0; i < count; ++i) f(i);
+    } else if (index == nullptr) {
+      // A few disks (a lone disk's scene): the vectorised loop's set-up and
+      // remainder cost more than the work, so they go through the index loop,
+      // which GCC leaves scalar. Same arithmetic, same bits.
+      for (std::size_t k = 0; k < count; ++k) f(static_cast<std::size_t>(kFirst[k]));
     } else {
       for (std::size_t k = 0; k < count; ++k) f(static_cast<std::size_t>(index[k]));
     }

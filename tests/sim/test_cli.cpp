@@ -207,3 +207,22 @@ TEST(Cli, AnalyzeOnASceneFileSaysToRunItFirst) {
   EXPECT_EQ(r.output, "granflow analyze: error: '" + scene + "' is a scene file, not a run: run it first (granflow run " +
                           scene + " -o RUN.h5), then granflow analyze RUN.h5\n");
 }
+
+// bench --set: a key applied on top of each bench scene's own, so any point of
+// a study can be benched; the table says what was set, and a bad key is
+// refused by name.
+TEST(Cli, BenchSetChangesTheBenchedSceneAndSaysSo) {
+  const auto j = test::granflow("bench --free-flight --only regime_C --repeats 1 --set scene.n=2 --json");
+  ASSERT_EQ(j.code, 0) << j.output;
+  EXPECT_NE(j.output.find("\"regime_C\": {\"n\": 2,"), std::string::npos) << j.output;  // the scene's own n is 1
+  const auto t = test::granflow("bench --free-flight --only regime_C --repeats 1 --set scene.sin_theta=0.35");
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_NE(t.output.find("interleaved windows per mode; with --set scene.sin_theta=0.35\n"), std::string::npos)
+      << t.output;
+  const auto p = test::granflow("bench --only single_particle --repeats 1 --steps 100 --set scene.n=3 --json");
+  ASSERT_EQ(p.code, 0) << p.output;
+  EXPECT_NE(p.output.find("\"n\": 3,"), std::string::npos) << p.output;
+  const auto bad = test::granflow("bench --free-flight --only regime_C --set scene.bogus=1");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_EQ(bad.output, "granflow bench: error: unknown key 'scene.bogus' in --set (see `granflow keys`)\n");
+}
