@@ -49,14 +49,21 @@ class BaseTerm final : public ForceTerm {
   }
   void add_on(const State& s, Accel& a, std::int64_t step, const ActiveDisks& active) override {
     active.disks.for_each([&](std::size_t i) {
-      if (s.y[i] < RoughBase::reach()) add_one(s, a, step, i, active.touched);
+      if (s.y[i] < RoughBase::reach()) add_one_called(s, a, step, i, active.touched);
     });
   }
 
  private:
-  void add_one(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i, std::uint8_t* touched_mark) {
+  // Inlined into the all-disk loop (a dense flow calls it for most disks every
+  // step: 10% fewer instructions there), called from the index loop (inlined
+  // there, it made fig4 with jumps 5 to 10% slower).
+  [[gnu::noinline]] void add_one_called(const State& s, Accel& a, std::int64_t step, std::size_t i,
+                                        std::uint8_t* touched_mark) {
+    add_one(s, a, step, i, touched_mark);
+  }
+  [[gnu::always_inline]] void add_one(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i, std::uint8_t* touched_mark) {
     const double yi = s.y[i];
-    const double spacing = base_.spacing();
+    const double spacing = spacing_;
     const double xi = s.x[i];
     // floor(x / s) by a product: off by one only where x sits on a glued
     // disk's centre to round-off, and then the candidates k0, k0 + 1 still
@@ -79,14 +86,14 @@ class BaseTerm final : public ForceTerm {
     double fx = 0.0, fy = 0.0, torque = 0.0;
     [[maybe_unused]] double u_new[2] = {0.0, 0.0};
     [[maybe_unused]] bool touched[2] = {false, false};
+    [[maybe_unused]] int keys[2] = {-1, -1};  // the glued disk of each touching candidate, folded
     bool any = false;
     for (int c = 0; c < 2; ++c) {
       const double rx = rxs[c], r2 = r2s[c];
       if (r2 >= kDiameter * kDiameter) continue;
       double u = 0.0;
-      [[maybe_unused]] int key = 0;
       if constexpr (Law::kHistory) {
-        key = base_.wrap(k0 + c);
+        const int key = keys[c] = base_.wrap(k0 + c);
         for (int slot = 0; slot < 2; ++slot)
           if (key_[2 * i + slot] == key && last_[2 * i + slot] == step - 1) u = u_t_[2 * i + slot];
       }
@@ -107,7 +114,7 @@ class BaseTerm final : public ForceTerm {
     if constexpr (Law::kHistory) {
       for (int c = 0; c < 2; ++c) {
         if (touched[c]) {
-          key_[2 * i + c] = base_.wrap(k0 + c);
+          key_[2 * i + c] = keys[c];
           u_t_[2 * i + c] = u_new[c];
           last_[2 * i + c] = step;
         } else {
@@ -123,7 +130,8 @@ class BaseTerm final : public ForceTerm {
 
   Law law_;
   RoughBase base_;
-  double inv_spacing_ = 1.0 / base_.spacing();
+  double spacing_ = base_.spacing();
+  double inv_spacing_ = 1.0 / spacing_;
   ContactStats stats_;
   std::vector<std::int32_t> key_;   // glued disk of each of the two slots, -1 if none
   std::vector<double> u_t_;
