@@ -19,6 +19,7 @@
 #include "libsim/run/flight_bounds.hpp"
 #include "libsim/run/run.hpp"
 #include "libsim/run/throughput.hpp"
+#include "libsim/state/disk_range.hpp"
 #include "scenes.hpp"
 
 using namespace granflow;
@@ -486,4 +487,20 @@ TEST(FlightBounds, TheBaseTouchIsNeverLateAndRarelyEarly) {
     EXPECT_GT(touched, 100) << "spacing " << spacing;
     EXPECT_GT(tight, 0.9 * touched) << "spacing " << spacing << ": " << tight << " of " << touched;
   }
+}
+
+// A stage's disks: every disk in order, whichever loop the range takes (a
+// few disks go through the index loop, more through the plain one), and an
+// index list in its own order.
+TEST(DiskRange, VisitsEveryDiskOnceInOrderOnEitherSideOfTheFewDisksLoop) {
+  for (std::size_t n = 0; n <= 2 * sim::DiskRange::kFew + 1; ++n) {
+    std::vector<std::size_t> seen;
+    sim::DiskRange::all(n).for_each([&](std::size_t i) { seen.push_back(i); });
+    ASSERT_EQ(seen.size(), n);
+    for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(seen[i], i) << "n " << n;
+  }
+  const std::vector<std::uint32_t> list{7, 2, 9};
+  std::vector<std::size_t> seen;
+  sim::DiskRange::of(list).for_each([&](std::size_t i) { seen.push_back(i); });
+  EXPECT_EQ(seen, (std::vector<std::size_t>{7, 2, 9}));
 }
