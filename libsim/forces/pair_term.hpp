@@ -80,8 +80,8 @@ class PairTerm final : public ForceTerm {
     const double* __restrict x = s.x.data();
     const double* __restrict y = s.y.data();
     // Pass 1, over every listed pair: squared distance only, branch-free; most
-    // listed pairs do not touch and cost only this. (GCC 12 keeps it scalar
-    // under -ftrapping-math, as PairList::needs_rebuild.)
+    // listed pairs do not touch and cost only this. (GCC 12 keeps it scalar:
+    // -fopt-info-vec-missed.)
     r2_.resize(pairs);
     double* __restrict r2 = r2_.data();
     for (std::size_t e = 0; e < pairs; ++e) {  // FLOPS: 5

@@ -23,9 +23,8 @@ bool PairList::needs_rebuild(const State& s) const {
   const double* __restrict xr = x_ref_.data();
   const double* __restrict yr = y_ref_.data();
   double max2 = 0.0;
-  // No early exit, selects instead of branches. GCC 12 still leaves it scalar:
-  // if-converting the wrap's selects needs -fno-trapping-math, which measured
-  // no faster on the dense flows (same bits).
+  // No early exit, selects instead of branches; GCC 12 still keeps it scalar
+  // (-fopt-info-vec-missed), with or without -fno-trapping-math.
   for (std::size_t i = 0; i < n; ++i) {
     double dx = x[i] - xr[i];
     dx = dx > half ? dx - L : dx;  // x wraps at L between builds
