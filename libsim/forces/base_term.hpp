@@ -41,7 +41,7 @@ class BaseTerm final : public ForceTerm {
   }
 
   // Most disks are in flight: the height test stays in the loop (one compare
-  // per disk), the contact work is a call made only below the bumps' tops.
+  // per disk), the contact work is done only below the bumps' tops.
   void add(const State& s, Accel& a, std::int64_t step) override {
     const double* __restrict y = s.y.data();
     for (std::size_t i = 0, n = s.size(); i < n; ++i)
