@@ -40,6 +40,15 @@ const std::vector<BenchScene>& bench_scenes() {
   return s;
 }
 
+// A bench scene's keys: its own, its name (if given), then the user's --set
+// keys, which override the scene's own (a stored state to start from is set after).
+std::vector<std::string> bench_keys(std::vector<std::string> own, const char* name,
+                                    const std::vector<std::string>& user_sets) {
+  if (name) own.push_back(std::string("scene.name=") + name);
+  own.insert(own.end(), user_sets.begin(), user_sets.end());
+  return own;
+}
+
 // The user's --set keys, as the tables' headings name them.
 std::string sets_note(const std::vector<std::string>& sets) {
   std::string s;
@@ -89,9 +98,7 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, const s
   std::vector<std::pair<sim::Throughput, sim::Throughput>> rows;
   for (const auto& b : flight_scenes()) {
     if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
-    std::vector<std::string> sets = b.sets;
-    sets.push_back(std::string("scene.name=") + b.name);
-    sets.insert(sets.end(), user_sets.begin(), user_sets.end());  // the user's keys win
+    std::vector<std::string> sets = bench_keys(b.sets, b.name, user_sets);
     if (b.state) {
       const std::string path = stored_state(b.state);
       if (path.empty()) {
@@ -173,13 +180,13 @@ int cmd_bench(const std::vector<std::string>& args) {
   int repeats = 5;
   long long steps = 20000;
   double warmup = 20.0;
-  std::vector<std::string> only, sets;
+  std::vector<std::string> only, user_sets;
   opts.add_options()("help,h", "this help")("json", "print JSON: one object per scene, keyed by name")(
       "repeats", po::value(&repeats), "timed windows per scene (median reported; default 5)")(
       "steps", po::value(&steps), "steps per timed window (default 20000)")(
       "warmup", po::value(&warmup), "simulated time before timing starts (default 20)")(
       "only", po::value(&only)->composing(), "bench only these scenes (repeatable)")(
-      "set", po::value(&sets)->composing(),
+      "set", po::value(&user_sets)->composing(),
       "a scene key for every bench scene, after the scene's own: section.key=value (repeatable), "
       "e.g. --only dense_flow --set scene.sin_theta=0.4 for another point of the phase diagram")(
       "free-flight", "the free-flight table: each scene stepped and with jumps (numerics.free_flight), "
@@ -196,7 +203,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   if (steps < 1) throw sim::InputError("--steps " + std::to_string(steps) + ": must be at least 1");
   if (!(warmup >= 0)) throw sim::InputError("--warmup " + std::to_string(warmup) + ": must be >= 0");
   const bool json = vm.count("json") > 0;
-  if (vm.count("free-flight")) return bench_free_flight(repeats, only, sets, json);
+  if (vm.count("free-flight")) return bench_free_flight(repeats, only, user_sets, json);
 
   // The fig4 variants are timed on one configuration: fig4 warmed up to
   // t = warmup, so the table shows what each effect costs on the same disks
@@ -205,19 +212,15 @@ int cmd_bench(const std::vector<std::string>& args) {
   std::optional<sim::State> warm;
   for (const auto& b : bench_scenes()) {
     if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
-    std::vector<std::string> scene_sets = b.sets;
-    scene_sets.push_back(std::string("scene.name=") + b.name);
-    scene_sets.insert(scene_sets.end(), sets.begin(), sets.end());
-    const sim::Scene scene = sim::parse_scene_text("", b.name, scene_sets);
+    const sim::Scene scene = sim::parse_scene_text("", b.name, bench_keys(b.sets, b.name, user_sets));
     if (!json) std::fprintf(stderr, "bench %s ...\n", b.name);
     if (scene.n < 10) {  // a lone disk steps so fast that a window of `steps` is too short to time
       results.push_back(sim::measure_throughput(scene, warmup, steps * 100, repeats));
       continue;
     }
     if (!warm) {
-      std::vector<std::string> warm_sets = bench_scenes().front().sets;
-      warm_sets.insert(warm_sets.end(), sets.begin(), sets.end());  // the warm-up under the user's keys too
-      sim::Run fig4(sim::parse_scene_text("", "fig4", warm_sets));
+      // The warm-up under the user's keys too.
+      sim::Run fig4(sim::parse_scene_text("", "fig4", bench_keys(bench_scenes().front().sets, nullptr, user_sets)));
       fig4.advance(std::llround(warmup / fig4.scene().dt));
       warm = fig4.state();
     }
@@ -239,7 +242,7 @@ int cmd_bench(const std::vector<std::string>& args) {
     std::printf("}\n");
   } else {
     std::printf("granflow %s (%s), one core, median of %d windows after t = %g of warm-up%s\n\n", kVersion, kGitCommit,
-                repeats, warmup, sets_note(sets).c_str());
+                repeats, warmup, sets_note(user_sets).c_str());
     std::printf("%-16s %6s %14s %14s %10s\n", "scene", "n", "mps/s (wall)", "mps/s (cpu)", "vs first");
     for (const auto& t : results)
       std::printf("%-16s %6lld %14.3e %14.3e %10.2f\n", t.scene.c_str(), static_cast<long long>(t.n), t.median(),
