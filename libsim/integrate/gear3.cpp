@@ -23,6 +23,8 @@ void Gear3::bind(std::span<const Channel> channels, std::size_t n) {
   channels_.assign(channels.begin(), channels.end());
   a_.assign(channels_.size(), std::vector<double>(n, 0.0));
   j_.assign(channels_.size(), std::vector<double>(n, 0.0));
+  for (std::size_t c = 0; c < channels_.size() && c < kMaxChannels; ++c)
+    arrays_[c] = {channels_[c].q, channels_[c].v, a_[c].data(), j_[c].data(), channels_[c].a};
 }
 
 void Gear3::start() {
@@ -40,7 +42,46 @@ void Gear3::start() {
 void Gear3::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 void Gear3::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 
+// The index loops, disk by disk: the same expressions as the channel loops
+// below, so a disk gets the same bits either way.
+template <std::size_t NC>
+void Gear3::predict_listed(double dt, const DiskRange& disks) {
+  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
+  Arrays m[NC];
+  for (std::size_t c = 0; c < NC; ++c) m[c] = arrays_[c];
+  for (std::size_t k = 0; k < disks.count; ++k) {
+    const std::size_t i = disks.index[k];
+    for (std::size_t c = 0; c < NC; ++c) {
+      double *q = m[c].q, *v = m[c].v, *a = m[c].a;
+      const double* j = m[c].j;
+      q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
+      v[i] += dt * a[i] + h2 * j[i];
+      a[i] += dt * j[i];
+    }
+  }
+}
+
+template <std::size_t NC>
+void Gear3::correct_listed(double dt, const DiskRange& disks) {
+  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
+  Arrays m[NC];
+  for (std::size_t c = 0; c < NC; ++c) m[c] = arrays_[c];
+  for (std::size_t k = 0; k < disks.count; ++k) {
+    const std::size_t i = disks.index[k];
+    for (std::size_t c = 0; c < NC; ++c) {
+      double *q = m[c].q, *v = m[c].v, *a = m[c].a, *j = m[c].j;
+      const double da = m[c].a_new[i] - a[i];
+      q[i] += kq * da;
+      v[i] += kv * da;
+      a[i] = m[c].a_new[i];
+      j[i] += kj * da;
+    }
+  }
+}
+
 void Gear3::predict(double dt, const DiskRange& disks) {
+  if (!disks.is_all() && channels_.size() == 3) return predict_listed<3>(dt, disks);
+  if (!disks.is_all() && channels_.size() == 2) return predict_listed<2>(dt, disks);
   const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     double* __restrict q = channels_[c].q;
@@ -56,6 +97,8 @@ void Gear3::predict(double dt, const DiskRange& disks) {
 }
 
 void Gear3::correct(double dt, const DiskRange& disks) {
+  if (!disks.is_all() && channels_.size() == 3) return correct_listed<3>(dt, disks);
+  if (!disks.is_all() && channels_.size() == 2) return correct_listed<2>(dt, disks);
   const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     double* __restrict q = channels_[c].q;

@@ -1,8 +1,10 @@
 // Laws of motion the engine must keep: free flight, momentum, energy, rest in a groove.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -120,6 +122,56 @@ TEST_P(Conservation, ElasticEnergyDriftIsBounded) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, Conservation, ::testing::ValuesIn(test::registry_integrators()),
+                         test::integrator_name);
+
+// The index loops step only the listed disks, with the all-disk loops'
+// arithmetic: the same bits on those disks, whether a disk's channels are
+// stepped channel by channel or disk by disk, and the others untouched.
+class ListedDisks : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ListedDisks, StepTheSameBitsAsTheAllDiskLoopsAndLeaveTheOthers) {
+  constexpr std::size_t n = 13;
+  for (const std::size_t channels : {std::size_t{2}, std::size_t{3}}) {
+    sim::Random rng(11);
+    std::vector<std::vector<double>> init(3 * channels, std::vector<double>(n));
+    for (auto& v : init)
+      for (double& x : v) x = 2.0 * rng.uniform() - 1.0;
+    std::vector<double> kick(n);
+    for (double& x : kick) x = 2.0 * rng.uniform() - 1.0;
+    struct Arrays {
+      std::vector<std::vector<double>> d;
+      std::unique_ptr<sim::Integrator> integrator;
+    } all{init, sim::make_integrator(GetParam())}, listed{init, sim::make_integrator(GetParam())};
+    for (Arrays* a : {&all, &listed}) {
+      std::vector<sim::Channel> ch;
+      for (std::size_t c = 0; c < channels; ++c) ch.push_back({a->d[3 * c].data(), a->d[3 * c + 1].data(), a->d[3 * c + 2].data()});
+      a->integrator->bind(ch, n);
+      a->integrator->start();
+    }
+    const std::vector<std::uint32_t> list{1, 4, 5, 9, 12};
+    const double dt = 1e-3;
+    for (int step = 0; step < 3; ++step) {
+      all.integrator->predict(dt);
+      listed.integrator->predict(dt, sim::DiskRange::of(list));
+      for (Arrays* a : {&all, &listed})  // new accelerations: the forces of a made-up law
+        for (std::size_t c = 0; c < channels; ++c)
+          for (std::size_t i = 0; i < n; ++i) a->d[3 * c + 2][i] = kick[i] * (1.0 + a->d[3 * c][i]) - 0.1 * a->d[3 * c + 1][i];
+      all.integrator->correct(dt);
+      listed.integrator->correct(dt, sim::DiskRange::of(list));
+    }
+    for (std::size_t c = 0; c < channels; ++c)
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool on_list = std::find(list.begin(), list.end(), i) != list.end();
+        for (std::size_t k = 0; k < 2; ++k) {  // q and v
+          const double want = on_list ? all.d[3 * c + k][i] : init[3 * c + k][i];
+          EXPECT_EQ(listed.d[3 * c + k][i], want) << GetParam() << ": " << channels << " channels, channel " << c
+                                                   << (k ? " v" : " q") << " of disk " << i;
+        }
+      }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, ListedDisks, ::testing::ValuesIn(test::registry_integrators()),
                          test::integrator_name);
 
 // Never trust a declared order: each integrator's global error on a smooth
