@@ -22,17 +22,19 @@ bool PairList::needs_rebuild(const State& s) const {
   const double* __restrict y = s.y.data();
   const double* __restrict xr = x_ref_.data();
   const double* __restrict yr = y_ref_.data();
-  double max2 = 0.0;
-  // No early exit, selects instead of branches; GCC 12 still keeps it scalar
-  // (-fopt-info-vec-missed), with or without -fno-trapping-math.
+  // Whether any disk moved more than skin/2: an OR of compares, which GCC 12
+  // vectorises (a running std::max, as before, stayed scalar). The same answer
+  // as the largest displacement against the limit, 0 included: a NaN
+  // displacement is passed over by both (the health check catches it).
+  unsigned out = 0;
   for (std::size_t i = 0; i < n; ++i) {
     double dx = x[i] - xr[i];
     dx = dx > half ? dx - L : dx;  // x wraps at L between builds
     dx = dx < -half ? dx + L : dx;
     const double dy = y[i] - yr[i];
-    max2 = std::max(max2, dx * dx + dy * dy);
+    out |= dx * dx + dy * dy > limit2;
   }
-  return !(max2 <= limit2);  // NaN positions also force a rebuild (and fail there)
+  return out != 0 || !(0.0 <= limit2);
 }
 
 void PairList::build(const State& s) {

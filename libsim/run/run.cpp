@@ -167,18 +167,24 @@ void Run::step_all() {
   compute_forces(next);
   composition_.integrator->correct(dt);
   state_.step = next;
-  // x back into [0, L), and the crossings of x_f, in one pass over the disks.
+  // x back into [0, L), noting whether any disk changed side of x_f (crossed
+  // it, or wrapped at 0 / L): without the call inside, GCC vectorises the
+  // pass. The crossings themselves, rare, in a second pass in index order.
   double* __restrict x = state_.x.data();
   const double* __restrict x_prev = x_prev_.data();
   const double x_f = crossings_.x_f;
-  for (std::size_t i = 0, n = state_.size(); i < n; ++i) {
+  const std::size_t n = state_.size();
+  unsigned changed_side = 0;
+  for (std::size_t i = 0; i < n; ++i) {
     double xi = x[i];
     xi += xi < 0.0 ? L : 0.0;
     xi -= xi >= L ? L : 0.0;
     x[i] = xi;
-    // A disk that crossed x_f, or wrapped at 0 / L, changed side of x_f.
-    if ((x_prev[i] < x_f) != (xi < x_f)) crossings_.check_move(i, x_prev[i], xi, next, dt);
+    changed_side |= (x_prev[i] < x_f) != (xi < x_f);
   }
+  if (changed_side)
+    for (std::size_t i = 0; i < n; ++i)
+      if ((x_prev[i] < x_f) != (x[i] < x_f)) crossings_.check_move(i, x_prev[i], x[i], next, dt);
 }
 
 void Run::step_active(std::int64_t limit) {

@@ -60,6 +60,40 @@ TEST(PairList, MatchesBruteForceWithDisksFarAboveTheBase) {
   EXPECT_LE(list.neighbour().size(), 10 * s.size());
 }
 
+// The list is due a rebuild when, and only when, some disk has moved more than skin/2
+// from where it was built, whichever disk it is (the first, one in the middle
+// of a vector's lanes, the last of a ragged tail), with a move across the
+// periodic boundary counted by its short way round.
+TEST(PairList, DueARebuildExactlyWhenADiskHasMovedMoreThanHalfTheSkin) {
+  const double L = 30.06, skin = 0.3, half_skin = 0.5 * skin;
+  for (const std::size_t n : {std::size_t{1}, std::size_t{13}, std::size_t{29}}) {
+    sim::State s;
+    s.resize(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+      s.x[i] = 0.05 + 2.0 * static_cast<double>(i);
+      s.y[i] = 1.0 + 0.1 * static_cast<double>(i % 3);
+    }
+    sim::PairList list(L, skin);
+    list.build(s);
+    for (const std::size_t i : {std::size_t{0}, n / 2, n - 1}) {
+      const double x0 = s.x[i], y0 = s.y[i];
+      s.y[i] = y0 + 0.99 * half_skin;  // just within: still valid
+      EXPECT_FALSE(list.needs_rebuild(s)) << "n " << n << ", disk " << i << " at 0.99 skin/2";
+      s.y[i] = y0 + 1.01 * half_skin;
+      EXPECT_TRUE(list.needs_rebuild(s)) << "n " << n << ", disk " << i << " at 1.01 skin/2";
+      s.y[i] = y0;
+      s.x[i] = x0 - 0.1;  // across x = 0 for disk 0 (x = 0.05 -> L - 0.05): 0.1, not L - 0.1
+      if (s.x[i] < 0.0) s.x[i] += L;
+      EXPECT_FALSE(list.needs_rebuild(s)) << "n " << n << ", disk " << i << " moved 0.1 (across 0 if first)";
+      s.x[i] = x0 - 0.2;
+      if (s.x[i] < 0.0) s.x[i] += L;
+      EXPECT_TRUE(list.needs_rebuild(s)) << "n " << n << ", disk " << i << " moved 0.2 (across 0 if first)";
+      s.x[i] = x0;
+      EXPECT_FALSE(list.needs_rebuild(s)) << "n " << n << ", every disk back where it was built";
+    }
+  }
+}
+
 TEST(Crossings, OneDiskThroughTheMiddleIsCountedOnceAtTheRightTime) {
   // No gravity, no base: x(t) = L/2 - 0.5 + t; it reaches L/2 at t = 0.5, and
   // wraps through x = 0 later, which is no crossing of L/2.
