@@ -23,8 +23,9 @@ void Gear3::bind(std::span<const Channel> channels, std::size_t n) {
   channels_.assign(channels.begin(), channels.end());
   a_.assign(channels_.size(), std::vector<double>(n, 0.0));
   j_.assign(channels_.size(), std::vector<double>(n, 0.0));
-  for (std::size_t c = 0; c < channels_.size() && c < kMaxChannels; ++c)
-    arrays_[c] = {channels_[c].q, channels_[c].v, a_[c].data(), j_[c].data(), channels_[c].a};
+  arrays_.clear();
+  for (std::size_t c = 0; c < channels_.size(); ++c)
+    arrays_.push_back({channels_[c].q, channels_[c].v, a_[c].data(), j_[c].data(), channels_[c].a});
 }
 
 void Gear3::start() {
@@ -37,83 +38,102 @@ void Gear3::start() {
   }
 }
 
-// One body per step half, shared by the all-disk loop (which vectorises) and
-// the index loop, so a disk gets the same bits either way.
+// One disk's predictor and corrector on one channel: the one body every loop
+// below calls, so a disk gets the same bits whichever loop steps it.
+namespace {
+[[gnu::always_inline]] inline void predict_at(std::size_t i, double* __restrict q, double* __restrict v,
+                                              double* __restrict a, const double* __restrict j, double dt, double h2,
+                                              double h3) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
+  q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
+  v[i] += dt * a[i] + h2 * j[i];
+  a[i] += dt * j[i];
+}
+[[gnu::always_inline]] inline void correct_at(std::size_t i, double* __restrict q, double* __restrict v,
+                                              double* __restrict a, double* __restrict j,
+                                              const double* __restrict a_new, double kq, double kv,
+                                              double kj) {  // FLOPS: 7
+  const double da = a_new[i] - a[i];
+  q[i] += kq * da;
+  v[i] += kv * da;
+  a[i] = a_new[i];
+  j[i] += kj * da;
+}
+// Every disk of one channel. GCC 12 honours __restrict on the parameters of a
+// function that is not inlined, so these loops vectorise without the runtime
+// alias checks it added for restrict locals, a lambda's captures, and these
+// same loops inlined into their caller (-fopt-info-vec: "versioned").
+[[gnu::noinline]] void predict_all(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict a,
+                 const double* __restrict j, double dt, double h2, double h3) {
+  for (std::size_t i = 0; i < n; ++i) predict_at(i, q, v, a, j, dt, h2, h3);
+}
+[[gnu::noinline]] void correct_all(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict a, double* __restrict j,
+                 const double* __restrict a_new, double kq, double kv, double kj) {
+  for (std::size_t i = 0; i < n; ++i) correct_at(i, q, v, a, j, a_new, kq, kv, kj);
+}
+}  // namespace
+
 void Gear3::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 void Gear3::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 
-// The index loops, disk by disk: the same expressions as the channel loops
-// below, so a disk gets the same bits either way.
+// The index loops (the disks stepped while the others fly, or a box of a few
+// disks) go disk by disk, every channel of one disk in turn, so a step of a
+// few disks pays the loop's set-up once rather than once per channel. NC = 0:
+// the number of channels known only at run time.
 template <std::size_t NC>
 void Gear3::predict_listed(double dt, const DiskRange& disks) {
   const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
-  Arrays m[NC];
-  for (std::size_t c = 0; c < NC; ++c) m[c] = arrays_[c];
+  const std::size_t nc = NC ? NC : arrays_.size();
   for (std::size_t k = 0; k < disks.count; ++k) {
     const std::size_t i = disks.index[k];
-    for (std::size_t c = 0; c < NC; ++c) {
-      double *q = m[c].q, *v = m[c].v, *a = m[c].a;
-      const double* j = m[c].j;
-      q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
-      v[i] += dt * a[i] + h2 * j[i];
-      a[i] += dt * j[i];
-    }
+    for (std::size_t c = 0; c < nc; ++c) predict_at(i, arrays_[c].q, arrays_[c].v, arrays_[c].a, arrays_[c].j, dt, h2, h3);
   }
 }
 
 template <std::size_t NC>
 void Gear3::correct_listed(double dt, const DiskRange& disks) {
   const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
-  Arrays m[NC];
-  for (std::size_t c = 0; c < NC; ++c) m[c] = arrays_[c];
+  const std::size_t nc = NC ? NC : arrays_.size();
   for (std::size_t k = 0; k < disks.count; ++k) {
     const std::size_t i = disks.index[k];
-    for (std::size_t c = 0; c < NC; ++c) {
-      double *q = m[c].q, *v = m[c].v, *a = m[c].a, *j = m[c].j;
-      const double da = m[c].a_new[i] - a[i];
-      q[i] += kq * da;
-      v[i] += kv * da;
-      a[i] = m[c].a_new[i];
-      j[i] += kj * da;
-    }
+    for (std::size_t c = 0; c < nc; ++c)
+      correct_at(i, arrays_[c].q, arrays_[c].v, arrays_[c].a, arrays_[c].j, arrays_[c].a_new, kq, kv, kj);
   }
+}
+
+// The disks as an index list: the given one, or 0 .. count-1 for a range of
+// fewer than DiskRange::kFew disks (a vectorised loop's set-up and remainder
+// would cost more than the work). nullptr: a plain range of many disks.
+static const DiskRange* as_listed(const DiskRange& disks, DiskRange& few) {
+  if (!disks.is_all()) return &disks;
+  if (disks.count >= DiskRange::kFew) return nullptr;
+  few = {DiskRange::kFirst, disks.count};
+  return &few;
 }
 
 void Gear3::predict(double dt, const DiskRange& disks) {
-  if (!disks.is_all() && channels_.size() == 3) return predict_listed<3>(dt, disks);
-  if (!disks.is_all() && channels_.size() == 2) return predict_listed<2>(dt, disks);
-  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
-  for (std::size_t c = 0; c < channels_.size(); ++c) {
-    double* __restrict q = channels_[c].q;
-    double* __restrict v = channels_[c].v;
-    double* __restrict a = a_[c].data();
-    const double* __restrict j = j_[c].data();
-    disks.for_each([&](std::size_t i) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
-      q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
-      v[i] += dt * a[i] + h2 * j[i];
-      a[i] += dt * j[i];
-    });
+  DiskRange few;
+  if (const DiskRange* listed = as_listed(disks, few)) {
+    switch (arrays_.size()) {
+      case 2: return predict_listed<2>(dt, *listed);
+      case 3: return predict_listed<3>(dt, *listed);
+      default: return predict_listed<0>(dt, *listed);
+    }
   }
+  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
+  for (const Arrays& m : arrays_) predict_all(disks.count, m.q, m.v, m.a, m.j, dt, h2, h3);
 }
 
 void Gear3::correct(double dt, const DiskRange& disks) {
-  if (!disks.is_all() && channels_.size() == 3) return correct_listed<3>(dt, disks);
-  if (!disks.is_all() && channels_.size() == 2) return correct_listed<2>(dt, disks);
-  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
-  for (std::size_t c = 0; c < channels_.size(); ++c) {
-    double* __restrict q = channels_[c].q;
-    double* __restrict v = channels_[c].v;
-    const double* __restrict a_new = channels_[c].a;
-    double* __restrict a = a_[c].data();
-    double* __restrict j = j_[c].data();
-    disks.for_each([&](std::size_t i) {  // FLOPS: 7
-      const double da = a_new[i] - a[i];
-      q[i] += kq * da;
-      v[i] += kv * da;
-      a[i] = a_new[i];
-      j[i] += kj * da;
-    });
+  DiskRange few;
+  if (const DiskRange* listed = as_listed(disks, few)) {
+    switch (arrays_.size()) {
+      case 2: return correct_listed<2>(dt, *listed);
+      case 3: return correct_listed<3>(dt, *listed);
+      default: return correct_listed<0>(dt, *listed);
+    }
   }
+  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
+  for (const Arrays& m : arrays_) correct_all(disks.count, m.q, m.v, m.a, m.j, m.a_new, kq, kv, kj);
 }
 
 bool Gear3::in_free_flight(std::size_t i, std::span<const double> g, double dt) const {

@@ -11,15 +11,12 @@ class Gear3 final : public Integrator {
 
  private:
   std::vector<std::vector<double>> a_, j_;  // per channel: acceleration and its rate
-  // The arrays of each channel side by side, for the index loops: a few disks
-  // are stepped disk by disk, every channel of one disk in turn, so the loop's
-  // set-up is paid once per call rather than once per channel.
+  // Each channel's arrays, for the loops (kept from bind(), which rebinds after a restore).
   struct Arrays {
     double *q, *v, *a, *j;
     const double* a_new;
   };
-  static constexpr std::size_t kMaxChannels = 3;  // x, y and the rotation angle
-  Arrays arrays_[kMaxChannels] = {};
+  std::vector<Arrays> arrays_;
   template <std::size_t NC>
   void predict_listed(double dt, const DiskRange& disks);
   template <std::size_t NC>
