@@ -100,23 +100,12 @@ void Gear3::correct_listed(double dt, const DiskRange& disks) {
   }
 }
 
-// The disks as an index list: the given one, or 0 .. count-1 for a range of
-// fewer than DiskRange::kFew disks (a vectorised loop's set-up and remainder
-// would cost more than the work). nullptr: a plain range of many disks.
-static const DiskRange* as_listed(const DiskRange& disks, DiskRange& few) {
-  if (!disks.is_all()) return &disks;
-  if (disks.count >= DiskRange::kFew) return nullptr;
-  few = {DiskRange::kFirst, disks.count};
-  return &few;
-}
-
 void Gear3::predict(double dt, const DiskRange& disks) {
-  DiskRange few;
-  if (const DiskRange* listed = as_listed(disks, few)) {
+  if (DiskRange list; disks.listed(list)) {
     switch (arrays_.size()) {
-      case 2: return predict_listed<2>(dt, *listed);
-      case 3: return predict_listed<3>(dt, *listed);
-      default: return predict_listed<0>(dt, *listed);
+      case 2: return predict_listed<2>(dt, list);
+      case 3: return predict_listed<3>(dt, list);
+      default: return predict_listed<0>(dt, list);
     }
   }
   const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
@@ -124,12 +113,11 @@ void Gear3::predict(double dt, const DiskRange& disks) {
 }
 
 void Gear3::correct(double dt, const DiskRange& disks) {
-  DiskRange few;
-  if (const DiskRange* listed = as_listed(disks, few)) {
+  if (DiskRange list; disks.listed(list)) {
     switch (arrays_.size()) {
-      case 2: return correct_listed<2>(dt, *listed);
-      case 3: return correct_listed<3>(dt, *listed);
-      default: return correct_listed<0>(dt, *listed);
+      case 2: return correct_listed<2>(dt, list);
+      case 3: return correct_listed<3>(dt, list);
+      default: return correct_listed<0>(dt, list);
     }
   }
   const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;

@@ -46,50 +46,79 @@ void Gear6::start() {
   }
 }
 
+// One disk's predictor and corrector on one channel, the body of every loop
+// below (the same bits whichever loop steps a disk); the all-disk loops in
+// functions of restrict parameters that are not inlined, which GCC 12
+// vectorises without runtime alias checks (as gear3's).
+namespace {
+[[gnu::always_inline]] inline void predict_at(std::size_t i, double* __restrict q, double* __restrict v,
+                                              double* __restrict a, double* __restrict b, double* __restrict c,
+                                              const double* __restrict e, const double (&h)[6]) {
+  // Taylor (Pascal-triangle) predictor; FLOPS: 28
+  q[i] += h[1] * v[i] + h[2] * a[i] + h[3] * b[i] + h[4] * c[i] + h[5] * e[i];
+  v[i] += h[1] * a[i] + h[2] * b[i] + h[3] * c[i] + h[4] * e[i];
+  a[i] += h[1] * b[i] + h[2] * c[i] + h[3] * e[i];
+  b[i] += h[1] * c[i] + h[2] * e[i];
+  c[i] += h[1] * e[i];
+}
+[[gnu::always_inline]] inline void correct_at(std::size_t i, double* __restrict q, double* __restrict v,
+                                              double* __restrict a, double* __restrict b, double* __restrict c,
+                                              double* __restrict e, const double* __restrict a_new,
+                                              const double (&k)[6]) {  // FLOPS: 11
+  const double da = a_new[i] - a[i];
+  q[i] += k[0] * da;
+  v[i] += k[1] * da;
+  a[i] = a_new[i];
+  b[i] += k[3] * da;
+  c[i] += k[4] * da;
+  e[i] += k[5] * da;
+}
+[[gnu::noinline]] void predict_all(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict a,
+                                   double* __restrict b, double* __restrict c, const double* __restrict e,
+                                   const double (&h)[6]) {
+  for (std::size_t i = 0; i < n; ++i) predict_at(i, q, v, a, b, c, e, h);
+}
+[[gnu::noinline]] void correct_all(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict a,
+                                   double* __restrict b, double* __restrict c, double* __restrict e,
+                                   const double* __restrict a_new, const double (&k)[6]) {
+  for (std::size_t i = 0; i < n; ++i) correct_at(i, q, v, a, b, c, e, a_new, k);
+}
+}  // namespace
+
 void Gear6::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 void Gear6::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 
 void Gear6::predict(double dt, const DiskRange& disks) {
-  const double h1 = dt, h2 = dt * dt / 2.0, h3 = h2 * dt / 3.0, h4 = h3 * dt / 4.0, h5 = h4 * dt / 5.0;
-  for (std::size_t ch = 0; ch < channels_.size(); ++ch) {
-    double* __restrict q = channels_[ch].q;
-    double* __restrict v = channels_[ch].v;
-    double* __restrict a = a_[ch].data();
-    double* __restrict b = b_[ch].data();
-    double* __restrict c = c_[ch].data();
-    const double* __restrict e = e_[ch].data();
-    disks.for_each([&](std::size_t i) {  // Taylor (Pascal-triangle) predictor; FLOPS: 28
-      q[i] += h1 * v[i] + h2 * a[i] + h3 * b[i] + h4 * c[i] + h5 * e[i];
-      v[i] += h1 * a[i] + h2 * b[i] + h3 * c[i] + h4 * e[i];
-      a[i] += h1 * b[i] + h2 * c[i] + h3 * e[i];
-      b[i] += h1 * c[i] + h2 * e[i];
-      c[i] += h1 * e[i];
-    });
+  const double h2 = dt * dt / 2.0, h3 = h2 * dt / 3.0, h4 = h3 * dt / 4.0, h5 = h4 * dt / 5.0;
+  const double h[6] = {1.0, dt, h2, h3, h4, h5};
+  const std::size_t channels = channels_.size();
+  if (DiskRange list; disks.listed(list)) {  // disk by disk, every channel of one disk in turn
+    for (std::size_t k = 0; k < list.count; ++k)
+      for (std::size_t ch = 0; ch < channels; ++ch)
+        predict_at(list.index[k], channels_[ch].q, channels_[ch].v, a_[ch].data(), b_[ch].data(), c_[ch].data(),
+                   e_[ch].data(), h);
+    return;
   }
+  for (std::size_t ch = 0; ch < channels; ++ch)
+    predict_all(disks.count, channels_[ch].q, channels_[ch].v, a_[ch].data(), b_[ch].data(), c_[ch].data(),
+                e_[ch].data(), h);
 }
 
 void Gear6::correct(double dt, const DiskRange& disks) {
   // Unscaled: x^(k) += c_k (k! / dt^k) (dt^2 / 2) (a_new - a_p).
-  const double kq = c0_ * dt * dt / 2.0, kv = c1 * dt / 2.0, kb = c3 * 3.0 / dt, kc = c4 * 12.0 / (dt * dt),
-               ke = c5 * 60.0 / (dt * dt * dt);
-  for (std::size_t ch = 0; ch < channels_.size(); ++ch) {
-    double* __restrict q = channels_[ch].q;
-    double* __restrict v = channels_[ch].v;
-    const double* __restrict a_new = channels_[ch].a;
-    double* __restrict a = a_[ch].data();
-    double* __restrict b = b_[ch].data();
-    double* __restrict c = c_[ch].data();
-    double* __restrict e = e_[ch].data();
-    disks.for_each([&](std::size_t i) {  // FLOPS: 11
-      const double da = a_new[i] - a[i];
-      q[i] += kq * da;
-      v[i] += kv * da;
-      a[i] = a_new[i];
-      b[i] += kb * da;
-      c[i] += kc * da;
-      e[i] += ke * da;
-    });
+  const double k[6] = {c0_ * dt * dt / 2.0, c1 * dt / 2.0, 1.0, c3 * 3.0 / dt, c4 * 12.0 / (dt * dt),
+                       c5 * 60.0 / (dt * dt * dt)};
+  const std::size_t channels = channels_.size();
+  if (DiskRange list; disks.listed(list)) {
+    for (std::size_t n = 0; n < list.count; ++n)
+      for (std::size_t ch = 0; ch < channels; ++ch)
+        correct_at(list.index[n], channels_[ch].q, channels_[ch].v, a_[ch].data(), b_[ch].data(), c_[ch].data(),
+                   e_[ch].data(), channels_[ch].a, k);
+    return;
   }
+  for (std::size_t ch = 0; ch < channels; ++ch)
+    correct_all(disks.count, channels_[ch].q, channels_[ch].v, a_[ch].data(), b_[ch].data(), c_[ch].data(),
+                e_[ch].data(), channels_[ch].a, k);
 }
 
 bool Gear6::in_free_flight(std::size_t i, std::span<const double> g, double dt) const {

@@ -12,33 +12,54 @@ void VelocityVerlet::start() {
     for (std::size_t i = 0; i < a_[c].size(); ++i) a_[c][i] = channels_[c].a[i];
 }
 
+// One disk's kick-drift and kick on one channel, the body of every loop below
+// (the same bits whichever loop steps a disk); the all-disk loops in functions
+// of restrict parameters that are not inlined, which GCC 12 vectorises
+// without runtime alias checks (as gear3's).
+namespace {
+[[gnu::always_inline]] inline void kick_drift(std::size_t i, double* __restrict q, double* __restrict v,
+                                              const double* __restrict a, double dt, double half) {
+  v[i] += half * a[i];  // kick
+  q[i] += dt * v[i];    // drift
+}
+[[gnu::always_inline]] inline void kick(std::size_t i, double* __restrict v, double* __restrict a,
+                                        const double* __restrict a_new, double half) {
+  v[i] += half * a_new[i];  // kick
+  a[i] = a_new[i];
+}
+[[gnu::noinline]] void kick_drift_all(std::size_t n, double* __restrict q, double* __restrict v,
+                                      const double* __restrict a, double dt, double half) {
+  for (std::size_t i = 0; i < n; ++i) kick_drift(i, q, v, a, dt, half);
+}
+[[gnu::noinline]] void kick_all(std::size_t n, double* __restrict v, double* __restrict a,
+                                const double* __restrict a_new, double half) {
+  for (std::size_t i = 0; i < n; ++i) kick(i, v, a, a_new, half);
+}
+}  // namespace
+
 void VelocityVerlet::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 void VelocityVerlet::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 
+// A list of disks (those stepped while the others fly) disk by disk, every
+// channel of one disk in turn: the loop's set-up once per call.
 void VelocityVerlet::predict(double dt, const DiskRange& disks) {
   const double half = 0.5 * dt;
-  for (std::size_t c = 0; c < channels_.size(); ++c) {
-    double* __restrict q = channels_[c].q;
-    double* __restrict v = channels_[c].v;
-    const double* __restrict a = a_[c].data();
-    disks.for_each([&](std::size_t i) {
-      v[i] += half * a[i];  // kick
-      q[i] += dt * v[i];    // drift
-    });
+  if (DiskRange list; disks.listed(list)) {
+    for (std::size_t k = 0; k < list.count; ++k)
+      for (std::size_t c = 0; c < channels_.size(); ++c) kick_drift(list.index[k], channels_[c].q, channels_[c].v, a_[c].data(), dt, half);
+    return;
   }
+  for (std::size_t c = 0; c < channels_.size(); ++c) kick_drift_all(disks.count, channels_[c].q, channels_[c].v, a_[c].data(), dt, half);
 }
 
 void VelocityVerlet::correct(double dt, const DiskRange& disks) {
   const double half = 0.5 * dt;
-  for (std::size_t c = 0; c < channels_.size(); ++c) {
-    double* __restrict v = channels_[c].v;
-    const double* __restrict a_new = channels_[c].a;
-    double* __restrict a = a_[c].data();
-    disks.for_each([&](std::size_t i) {
-      v[i] += half * a_new[i];  // kick
-      a[i] = a_new[i];
-    });
+  if (DiskRange list; disks.listed(list)) {
+    for (std::size_t k = 0; k < list.count; ++k)
+      for (std::size_t c = 0; c < channels_.size(); ++c) kick(list.index[k], channels_[c].v, a_[c].data(), channels_[c].a, half);
+    return;
   }
+  for (std::size_t c = 0; c < channels_.size(); ++c) kick_all(disks.count, channels_[c].v, a_[c].data(), channels_[c].a, half);
 }
 
 void VelocityVerlet::enter_free_flight(std::size_t) {}  // no higher derivatives

@@ -20,6 +20,15 @@ struct DiskRange {
   static DiskRange of(std::span<const std::uint32_t> list) { return {list.data(), list.size()}; }
   bool is_all() const { return index == nullptr; }
 
+  // The disks as an index list (true, in `out`), or a plain range of many
+  // disks for a vectorised loop (false). A plain range of fewer than kFew
+  // disks is listed as 0 .. count-1, as for_each goes through it.
+  bool listed(DiskRange& out) const {
+    if (index == nullptr && count >= kFew) return false;
+    out = index ? *this : DiskRange{kFirst, count};
+    return true;
+  }
+
   template <class F>
   void for_each(F&& f) const {
     if (index == nullptr && count >= kFew) {
