@@ -504,3 +504,22 @@ TEST(DiskRange, VisitsEveryDiskOnceInOrderOnEitherSideOfTheFewDisksLoop) {
   sim::DiskRange::of(list).for_each([&](std::size_t i) { seen.push_back(i); });
   EXPECT_EQ(seen, (std::vector<std::size_t>{7, 2, 9}));
 }
+
+// listed(): what the integrators' index loops step. A list is itself, a plain
+// range of few disks is 0 .. n-1 in order, and a plain range of many is left
+// to the vectorised loops (false).
+TEST(DiskRange, ListsAListAndAFewDisksAndLeavesManyToThePlainLoop) {
+  for (std::size_t n = 0; n <= 2 * sim::DiskRange::kFew + 1; ++n) {
+    sim::DiskRange list;
+    const bool listed = sim::DiskRange::all(n).listed(list);
+    ASSERT_EQ(listed, n < sim::DiskRange::kFew) << "n " << n;
+    if (!listed) continue;
+    ASSERT_EQ(list.count, n);
+    for (std::size_t k = 0; k < n; ++k) EXPECT_EQ(list.index[k], k) << "n " << n;
+  }
+  const std::vector<std::uint32_t> disks{7, 2, 9, 11, 3, 4, 5, 6, 8, 1};  // more than kFew: still a list
+  sim::DiskRange list;
+  ASSERT_TRUE(sim::DiskRange::of(disks).listed(list));
+  EXPECT_EQ(list.index, disks.data());
+  EXPECT_EQ(list.count, disks.size());
+}
