@@ -62,12 +62,14 @@ namespace {
 // function that is not inlined, so these loops vectorise without the runtime
 // alias checks it added for restrict locals, a lambda's captures, and these
 // same loops inlined into their caller (-fopt-info-vec: "versioned").
-[[gnu::noinline]] void predict_all(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict a,
-                 const double* __restrict j, double dt, double h2, double h3) {
+[[gnu::noinline]] void predict_all(std::size_t n, double* __restrict q, double* __restrict v,
+                                   double* __restrict a, const double* __restrict j, double dt, double h2,
+                                   double h3) {
   for (std::size_t i = 0; i < n; ++i) predict_at(i, q, v, a, j, dt, h2, h3);
 }
-[[gnu::noinline]] void correct_all(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict a, double* __restrict j,
-                 const double* __restrict a_new, double kq, double kv, double kj) {
+[[gnu::noinline]] void correct_all(std::size_t n, double* __restrict q, double* __restrict v,
+                                   double* __restrict a, double* __restrict j, const double* __restrict a_new,
+                                   double kq, double kv, double kj) {
   for (std::size_t i = 0; i < n; ++i) correct_at(i, q, v, a, j, a_new, kq, kv, kj);
 }
 }  // namespace
@@ -85,7 +87,8 @@ void Gear3::predict_listed(double dt, const DiskRange& disks) {
   const std::size_t nc = NC ? NC : arrays_.size();
   for (std::size_t k = 0; k < disks.count; ++k) {
     const std::size_t i = disks.index[k];
-    for (std::size_t c = 0; c < nc; ++c) predict_at(i, arrays_[c].q, arrays_[c].v, arrays_[c].a, arrays_[c].j, dt, h2, h3);
+    for (std::size_t c = 0; c < nc; ++c)
+      predict_at(i, arrays_[c].q, arrays_[c].v, arrays_[c].a, arrays_[c].j, dt, h2, h3);
   }
 }
 

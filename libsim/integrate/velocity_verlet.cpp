@@ -46,20 +46,24 @@ void VelocityVerlet::predict(double dt, const DiskRange& disks) {
   const double half = 0.5 * dt;
   if (DiskRange list; disks.listed(list)) {
     for (std::size_t k = 0; k < list.count; ++k)
-      for (std::size_t c = 0; c < channels_.size(); ++c) kick_drift(list.index[k], channels_[c].q, channels_[c].v, a_[c].data(), dt, half);
+      for (std::size_t c = 0; c < channels_.size(); ++c)
+        kick_drift(list.index[k], channels_[c].q, channels_[c].v, a_[c].data(), dt, half);
     return;
   }
-  for (std::size_t c = 0; c < channels_.size(); ++c) kick_drift_all(disks.count, channels_[c].q, channels_[c].v, a_[c].data(), dt, half);
+  for (std::size_t c = 0; c < channels_.size(); ++c)
+    kick_drift_all(disks.count, channels_[c].q, channels_[c].v, a_[c].data(), dt, half);
 }
 
 void VelocityVerlet::correct(double dt, const DiskRange& disks) {
   const double half = 0.5 * dt;
   if (DiskRange list; disks.listed(list)) {
     for (std::size_t k = 0; k < list.count; ++k)
-      for (std::size_t c = 0; c < channels_.size(); ++c) kick(list.index[k], channels_[c].v, a_[c].data(), channels_[c].a, half);
+      for (std::size_t c = 0; c < channels_.size(); ++c)
+        kick(list.index[k], channels_[c].v, a_[c].data(), channels_[c].a, half);
     return;
   }
-  for (std::size_t c = 0; c < channels_.size(); ++c) kick_all(disks.count, channels_[c].v, a_[c].data(), channels_[c].a, half);
+  for (std::size_t c = 0; c < channels_.size(); ++c)
+    kick_all(disks.count, channels_[c].v, a_[c].data(), channels_[c].a, half);
 }
 
 void VelocityVerlet::enter_free_flight(std::size_t) {}  // no higher derivatives

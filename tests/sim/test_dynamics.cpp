@@ -144,7 +144,8 @@ TEST_P(ListedDisks, StepTheSameBitsAsTheAllDiskLoopsAndLeaveTheOthers) {
     } all{init, sim::make_integrator(GetParam())}, listed{init, sim::make_integrator(GetParam())};
     for (Arrays* a : {&all, &listed}) {
       std::vector<sim::Channel> ch;
-      for (std::size_t c = 0; c < channels; ++c) ch.push_back({a->d[3 * c].data(), a->d[3 * c + 1].data(), a->d[3 * c + 2].data()});
+      for (std::size_t c = 0; c < channels; ++c)
+        ch.push_back({a->d[3 * c].data(), a->d[3 * c + 1].data(), a->d[3 * c + 2].data()});
       a->integrator->bind(ch, n);
       a->integrator->start();
     }
@@ -155,7 +156,8 @@ TEST_P(ListedDisks, StepTheSameBitsAsTheAllDiskLoopsAndLeaveTheOthers) {
       listed.integrator->predict(dt, sim::DiskRange::of(list));
       for (Arrays* a : {&all, &listed})  // new accelerations: the forces of a made-up law
         for (std::size_t c = 0; c < channels; ++c)
-          for (std::size_t i = 0; i < n; ++i) a->d[3 * c + 2][i] = kick[i] * (1.0 + a->d[3 * c][i]) - 0.1 * a->d[3 * c + 1][i];
+          for (std::size_t i = 0; i < n; ++i)
+            a->d[3 * c + 2][i] = kick[i] * (1.0 + a->d[3 * c][i]) - 0.1 * a->d[3 * c + 1][i];
       all.integrator->correct(dt);
       listed.integrator->correct(dt, sim::DiskRange::of(list));
     }
