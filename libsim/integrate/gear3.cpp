@@ -9,6 +9,7 @@
 // be advanced in one jump. In scaled form, with delta = (dt^2/2)(a_new - a_p):
 //   q += c0 delta, dt v += c1 delta, (dt^2/2) a += c2 delta, (dt^3/6) j += c3 delta.
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "libsim/integrate/gear3.hpp"
@@ -72,6 +73,14 @@ namespace {
                                    double kq, double kv, double kj) {
   for (std::size_t i = 0; i < n; ++i) correct_at(i, q, v, a, j, a_new, kq, kv, kj);
 }
+// f(NC) with NC the channel count as a constant (2: x, y; 3: and the angle),
+// or 0 for any other count, which the listed loops then read at run time.
+template <class F>
+void with_channel_count(std::size_t channels, F&& f) {
+  if (channels == 2) return f(std::integral_constant<std::size_t, 2>{});
+  if (channels == 3) return f(std::integral_constant<std::size_t, 3>{});
+  f(std::integral_constant<std::size_t, 0>{});
+}
 }  // namespace
 
 void Gear3::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
@@ -105,11 +114,7 @@ void Gear3::correct_listed(double dt, const DiskRange& disks) {
 
 void Gear3::predict(double dt, const DiskRange& disks) {
   if (DiskRange list; disks.listed(list)) {
-    switch (arrays_.size()) {
-      case 2: return predict_listed<2>(dt, list);
-      case 3: return predict_listed<3>(dt, list);
-      default: return predict_listed<0>(dt, list);
-    }
+    return with_channel_count(arrays_.size(), [&](auto nc) { predict_listed<decltype(nc)::value>(dt, list); });
   }
   const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
   for (const Arrays& m : arrays_) predict_all(disks.count, m.q, m.v, m.a, m.j, dt, h2, h3);
@@ -117,11 +122,7 @@ void Gear3::predict(double dt, const DiskRange& disks) {
 
 void Gear3::correct(double dt, const DiskRange& disks) {
   if (DiskRange list; disks.listed(list)) {
-    switch (arrays_.size()) {
-      case 2: return correct_listed<2>(dt, list);
-      case 3: return correct_listed<3>(dt, list);
-      default: return correct_listed<0>(dt, list);
-    }
+    return with_channel_count(arrays_.size(), [&](auto nc) { correct_listed<decltype(nc)::value>(dt, list); });
   }
   const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
   for (const Arrays& m : arrays_) correct_all(disks.count, m.q, m.v, m.a, m.j, m.a_new, kq, kv, kj);
