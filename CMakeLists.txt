@@ -44,21 +44,15 @@ if(NOT GRANFLOW_GIT_COMMIT)
 endif()
 # Configure again when HEAD moves (a commit, a checkout), so that a rebuild
 # records the commit it was built from and not the one of the first configure.
-foreach(ref HEAD packed-refs)
+execute_process(COMMAND git symbolic-ref -q HEAD
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE head_ref OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+foreach(ref HEAD packed-refs ${head_ref})
   execute_process(COMMAND git rev-parse --git-path ${ref}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
     OUTPUT_VARIABLE git_path OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   list(APPEND granflow_git_files ${git_path})
 endforeach()
-execute_process(COMMAND git symbolic-ref -q HEAD
-  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-  OUTPUT_VARIABLE head_ref OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(head_ref)
-  execute_process(COMMAND git rev-parse --git-path ${head_ref}
-    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-    OUTPUT_VARIABLE git_path OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  list(APPEND granflow_git_files ${git_path})
-endif()
 foreach(f ${granflow_git_files})
   if(NOT IS_ABSOLUTE "${f}")
     set(f "${CMAKE_CURRENT_SOURCE_DIR}/${f}")

@@ -75,6 +75,9 @@ namespace {
 }
 // f(NC) with NC the channel count as a constant (2: x, y; 3: and the angle),
 // or 0 for any other count, which the listed loops then read at run time.
+// The constant unrolls the channels of a listed disk: against a run-time
+// count, fig4 with jumps 4.67e8 against 4.56e8 mps/s, fig2 1.19e9 against
+// 1.21e9 (pinned, three rounds); gear6 and Verlet keep the run-time count.
 template <class F>
 void with_channel_count(std::size_t channels, F&& f) {
   if (channels == 2) return f(std::integral_constant<std::size_t, 2>{});

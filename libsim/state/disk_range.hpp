@@ -22,7 +22,9 @@ struct DiskRange {
 
   // The disks as an index list (true, in `out`), or a plain range of many
   // disks for a vectorised loop (false). A plain range of fewer than kFew
-  // disks is listed as 0 .. count-1, as for_each goes through it.
+  // disks (a lone disk's scene) is listed as 0 .. count-1: the vectorised
+  // loop's set-up and remainder would cost more than the work, and the index
+  // loop, which GCC leaves scalar, does the same arithmetic (same bits).
   bool listed(DiskRange& out) const {
     if (index == nullptr && count >= kFew) return false;
     out = index ? *this : DiskRange{kFirst, count};
@@ -31,15 +33,10 @@ struct DiskRange {
 
   template <class F>
   void for_each(F&& f) const {
-    if (index == nullptr && count >= kFew) {
-      for (std::size_t i = 0; i < count; ++i) f(i);
-    } else if (index == nullptr) {
-      // A few disks (a lone disk's scene): the vectorised loop's set-up and
-      // remainder cost more than the work, so they go through the index loop,
-      // which GCC leaves scalar. Same arithmetic, same bits.
-      for (std::size_t k = 0; k < count; ++k) f(static_cast<std::size_t>(kFirst[k]));
+    if (DiskRange list; listed(list)) {
+      for (std::size_t k = 0; k < list.count; ++k) f(static_cast<std::size_t>(list.index[k]));
     } else {
-      for (std::size_t k = 0; k < count; ++k) f(static_cast<std::size_t>(index[k]));
+      for (std::size_t i = 0; i < count; ++i) f(i);
     }
   }
 };
