@@ -97,9 +97,9 @@ int cmd_run(const std::vector<std::string>& args) {
     scene = sim::load_scene(scene_path, sets);
   } else if (fs::exists(ckpt)) {
     from = read_checkpoint_info_safely(ckpt);
-    scene = sim::parse_scene_text(from->scene_text, "the checkpoint '" + ckpt + "'");
+    scene = sim::parse_recorded_scene(from->scene_text, "the checkpoint '" + ckpt + "'");
   } else if (fs::exists(partial)) {
-    scene = sim::parse_scene_text(read_run_file_safely(partial).scene_text, "'" + partial + "'");
+    scene = sim::parse_recorded_scene(read_run_file_safely(partial).scene_text, "'" + partial + "'");
   } else if (fs::exists(out)) {
     const sim::RunData d = read_run_file_safely(out);
     std::fprintf(stderr, "granflow run: '%s' is finished (%s at t = %g); nothing to resume (to extend it: --set scene.t_end=T)\n",

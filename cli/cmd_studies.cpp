@@ -212,7 +212,7 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
       "seeds each: onset of clustering or censoring, clustered or not, cluster length l and height h; then beta, "
       "beta', L_c with intervals and the survival of uniform flow per L.\n\nThe default is small (L 125.25,250.5,501; "
       "rho 0.75; 2 seeds; t_end 3000: minutes). --paper: L 250.5,501,1002,2004; rho 0.75,1; 5 seeds; t_end 10000 (about "
-      "seven CPU-hours stepped, 1.9 with --set numerics.free_flight=jump; docs/results.md).\n\nOptions");
+      "1.9 CPU-hours with jumps, the default; seven with --set numerics.free_flight=step; docs/results.md).\n\nOptions");
   cmd.opts.add_options()("L", po::value<std::string>(), "system sizes, each 1.002 n_s (default 125.25,250.5,501)")(
       "rho", po::value<std::string>(), "densities (default 0.75)")("seeds", po::value(&o.seeds), "runs per (L, rho) (default 2)")(
       "t-end", po::value(&o.t_end), "length of each run (default 3000)")(

@@ -230,7 +230,7 @@ CheckpointInfo read_checkpoint_info(const std::string& path, const std::string& 
     if (info.step < 0 || info.frames < 0) throw InputError("negative step or frame count (damaged checkpoint)");
     Scene sc;
     try {
-      sc = parse_scene_text(info.scene_text, "its scene_text");
+      sc = parse_recorded_scene(info.scene_text, "its scene_text");
     } catch (const InputError& e) {
       throw InputError(std::string("scene_text is not a valid scene (") + e.what() + ")");
     }

@@ -20,8 +20,8 @@ Scene extended_scene(const RunData& finished, std::span<const std::string> sets)
     if (s.rfind("scene.t_end=", 0) != 0)
       throw InputError("--set " + s + ": extending a finished run changes only scene.t_end (a run with other keys is "
                        "another run: start it with [initial] from = " + path + ")");
-  const Scene old = parse_scene_text(finished.scene_text, "'" + path + "'");
-  Scene longer = parse_scene_text(finished.scene_text, "'" + path + "'", sets);
+  const Scene old = parse_recorded_scene(finished.scene_text, "'" + path + "'");
+  Scene longer = parse_recorded_scene(finished.scene_text, "'" + path + "'", sets);
   if (!(longer.total_steps() > old.total_steps()))
     throw InputError("scene.t_end = " + format_number(longer.t_end) + " is not after the run's own t_end = " +
                      format_number(old.t_end) + ": nothing to extend");

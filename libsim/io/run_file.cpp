@@ -501,7 +501,7 @@ RunData read_run_file(const std::string& path) {
     d.scene_text = h5::read_attr_string(f, "scene_text");
     Scene sc;
     try {
-      sc = parse_scene_text(d.scene_text, "its scene_text");
+      sc = parse_recorded_scene(d.scene_text, "its scene_text");
     } catch (const InputError& e) {
       throw InputError(std::string("scene_text is not a valid scene (") + e.what() + ")");
     }

@@ -365,8 +365,9 @@ void apply_override(Scene& s, std::string_view assignment) {
   k->set(s, assignment.substr(eq + 1), key);
 }
 
-Scene parse_scene_text(std::string_view text, std::string_view origin, std::span<const std::string> overrides) {
-  Scene s;
+namespace {
+// The text's keys over `s` (a default scene), then the overrides, validated.
+Scene parse_scene_over(Scene s, std::string_view text, std::string_view origin, std::span<const std::string> overrides) {
   po::options_description desc;
   for (const auto& k : kKeywords) desc.add_options()(full_key(k).c_str(), po::value<std::string>());
   po::variables_map vm;
@@ -393,6 +394,19 @@ Scene parse_scene_text(std::string_view text, std::string_view origin, std::span
   for (const auto& o : overrides) apply_override(s, o);
   validate(s);
   return s;
+}
+}  // namespace
+
+Scene parse_scene_text(std::string_view text, std::string_view origin, std::span<const std::string> overrides) {
+  return parse_scene_over(Scene{}, text, origin, overrides);
+}
+
+Scene parse_recorded_scene(std::string_view text, std::string_view origin, std::span<const std::string> overrides) {
+  // A file written before numerics.free_flight existed names no mode, and
+  // every disk was stepped then: its run goes on (or is extended) as it was made.
+  Scene start;
+  start.free_flight = FreeFlightMode::step;
+  return parse_scene_over(start, text, origin, overrides);
 }
 
 Scene load_scene(const std::string& path, std::span<const std::string> overrides) {

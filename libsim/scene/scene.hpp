@@ -84,7 +84,7 @@ struct Scene {
   double stop_below_after = 10.0;  // the "below" test starts here (every run starts at rest)
   // [numerics]
   double skin = 0.3;
-  FreeFlightMode free_flight = FreeFlightMode::step;
+  FreeFlightMode free_flight = FreeFlightMode::jump;
 
   // Derived.
   std::int64_t n = 20;  // resolved by validate()
@@ -125,6 +125,10 @@ std::string keyword_doc(const Keyword& k);      // with a choice key's values, "
 // naming the key and the value.
 Scene load_scene(const std::string& path, std::span<const std::string> overrides = {});
 Scene parse_scene_text(std::string_view ini_text, std::string_view origin, std::span<const std::string> overrides = {});
+// The scene a run file or checkpoint records (its scene_text): the same,
+// except that a text naming no numerics.free_flight is read as `step`, the
+// only mode of the engines that wrote such files (the default is `jump`).
+Scene parse_recorded_scene(std::string_view ini_text, std::string_view origin, std::span<const std::string> overrides = {});
 void apply_override(Scene& s, std::string_view assignment);
 void validate(Scene& s);
 

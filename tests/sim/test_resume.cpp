@@ -21,7 +21,7 @@ namespace {
 // machine or engine (at t_end = 800 the run took 1.0 s, and the late kill
 // raced its end).
 const std::string kScene =
-    "--set scene.rho=1.0 --set scene.t_end=2000 --set output.checkpoint_every=20 --set output.snapshot_every=7 "
+    "--set scene.rho=1.0 --set scene.t_end=10000 --set output.checkpoint_every=20 --set output.snapshot_every=7 "
     "--set output.track=1,5 -q";
 
 void expect_same_run(const std::string& a, const std::string& b) {
@@ -102,7 +102,7 @@ TEST(Resume, AFinishedRunSaysSoAndIsLeftAlone) {
   ::stat(whole.c_str(), &before);
   const auto r = test::granflow("run --resume " + whole);
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.output.find("is finished (completed at t = 2000); nothing to resume (to extend it: --set scene.t_end=T)"),
+  EXPECT_NE(r.output.find("is finished (completed at t = 10000); nothing to resume (to extend it: --set scene.t_end=T)"),
             std::string::npos)
       << r.output;
   struct stat after {};
@@ -204,8 +204,8 @@ TEST(Extend, RefusesWhatCannotBeExtended) {
 TEST(Signal, SigtermCheckpointsAndTheRunResumesToTheSameBits) {
   const std::string dir = test::temp_dir("sigterm");
   const std::string scene =
-      "--set scene.rho=1.0 --set scene.t_end=2000 --set output.snapshot_every=7 --set output.checkpoint_wall=0 "
-      "--set output.thermo_every=5 -q";  // about 2.5 s: the signal, 0.6 s in, is seen up to 0.5 s later
+      "--set scene.rho=1.0 --set scene.t_end=10000 --set output.snapshot_every=7 --set output.checkpoint_wall=0 "
+      "--set output.thermo_every=5 -q";  // about 2.5 s with jumps: the signal, 0.6 s in, is seen up to 0.5 s later
   ASSERT_EQ(test::granflow("run " + scene + " -o " + dir + "/whole.h5").code, 0);
   const std::string out = dir + "/stopped.h5";
   const auto stopped = test::granflow_shell("bash -c '" + std::string(GRANFLOW_BIN) + " run " + scene + " -o " + out +
@@ -221,7 +221,7 @@ TEST(Signal, SigtermCheckpointsAndTheRunResumesToTheSameBits) {
     sim::h5::Handle ckpt = sim::h5::open_file(out + ".ckpt");
     const std::int64_t step = sim::h5::read_attr_int(ckpt, "step");
     EXPECT_GT(step, 0);
-    EXPECT_LT(step, 20000000);
+    EXPECT_LT(step, 100000000);
     EXPECT_EQ(step % 4096, 0);  // where the run looks at the clock
   }
   // Read while stopped, it is marked incomplete.
@@ -241,7 +241,8 @@ TEST(Signal, SigtermCheckpointsAndTheRunResumesToTheSameBits) {
 TEST(InitialFrom, ANewSceneStartsFromARunsFinalState) {
   const std::string dir = test::temp_dir("from");
   const std::string a = dir + "/a.h5";
-  ASSERT_EQ(test::granflow("run --set scene.rho=0.5 --set scene.t_end=30 -q -o " + a).code, 0);
+  // Stepped: the overlap named below is of this run's final state.
+  ASSERT_EQ(test::granflow("run --set scene.rho=0.5 --set scene.t_end=30 --set numerics.free_flight=step -q -o " + a).code, 0);
   const sim::RunData src = sim::read_run_file(a);
   ASSERT_EQ(src.n, 10);
   auto frame0 = [](const std::string& path, const char* group) {

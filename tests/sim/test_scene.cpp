@@ -176,6 +176,24 @@ TEST(Scene, OverridesWinAndTheTextReadsBack) {
   EXPECT_EQ(back.sin_theta, 0.2);
 }
 
+// A new scene jumps by default; the scene a file recorded before the key
+// existed (no numerics.free_flight in its text) was stepped and stays so,
+// while a recorded text that names a mode, or an override, keeps it.
+TEST(Scene, FreeFlightJumpsByDefaultAndARecordedSceneWithoutTheKeySteps) {
+  using sim::FreeFlightMode;
+  EXPECT_EQ(sim::parse_scene_text("", "t").free_flight, FreeFlightMode::jump);
+  EXPECT_EQ(sim::parse_recorded_scene("[scene]\nn = 12\n", "t").free_flight, FreeFlightMode::step);
+  EXPECT_EQ(sim::parse_recorded_scene("[numerics]\nfree_flight = jump\n", "t").free_flight, FreeFlightMode::jump);
+  EXPECT_EQ(sim::parse_recorded_scene("", "t", std::vector<std::string>{"numerics.free_flight=jump"}).free_flight,
+            FreeFlightMode::jump);
+  // What granflow writes now names the mode, so it reads back as written.
+  const sim::Scene now = sim::parse_scene_text("", "t");
+  EXPECT_NE(sim::scene_text(now).find("free_flight = jump"), std::string::npos);
+  EXPECT_EQ(sim::scene_text(sim::parse_recorded_scene(sim::scene_text(now), "t")), sim::scene_text(now));
+  // Everything else of a recorded text is read as parse_scene_text reads it.
+  EXPECT_EQ(sim::parse_recorded_scene("[scene]\nn = 12\n", "t").n, 12);
+}
+
 struct BadInput {
   std::string ini;
   std::string set;

@@ -50,7 +50,8 @@ TEST(RegimesStudy, StopsAtSinTheta008) {
 }
 
 TEST(RegimesStudy, SameMeanVelocityFromDifferentStartsAtSinTheta0125) {
-  const RegimesResult r = study(0.125, {0.5, 1.0, 2.0, 4.0}, 3, 300.0);
+  // t_max 500: at 300 one start (u0 = 2, with jumps) still settles in the final window.
+  const RegimesResult r = study(0.125, {0.5, 1.0, 2.0, 4.0}, 3, 500.0);
   std::set<double> speeds;
   std::vector<double> u;
   for (const auto& x : r.runs)
