@@ -8,8 +8,8 @@ target_compile_definitions(test_sim PRIVATE GRANFLOW_BIN="$<TARGET_FILE:granflow
 add_dependencies(test_sim granflow)
 gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60)
 
-# The physics suites again with every test scene in free-flight jump mode
-# (tests/sim/scenes.hpp): hard cases must hold in both modes.
-add_test(NAME sim.jump.physics COMMAND test_sim
+# The physics suites again with every test scene stepped (free_flight = step;
+# the default is jump, tests/sim/scenes.hpp): hard cases must hold in both modes.
+add_test(NAME sim.step.physics COMMAND test_sim
   "--gtest_filter=HardCases*:*FastImpact*:*LongContact*:*Grazing*:*Dynamics*:*Periodic*:*Effects*:*Contact*:*Coincident*:*AtTheBound*:Lammps*:Random*:Stability*:DtCheck*")
-set_tests_properties(sim.jump.physics PROPERTIES ENVIRONMENT "GRANFLOW_TEST_FREE_FLIGHT=jump")
+set_tests_properties(sim.step.physics PROPERTIES ENVIRONMENT "GRANFLOW_TEST_FREE_FLIGHT=step")

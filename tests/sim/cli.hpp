@@ -7,6 +7,8 @@
 #include <string>
 #include <unistd.h>
 
+#include "../common/temp_dir.hpp"
+
 namespace granflow::test {
 
 struct Result {
@@ -40,10 +42,6 @@ inline Result granflow_shell(const std::string& line) {
   return r;
 }
 
-inline std::string temp_dir(const std::string& name) {
-  const std::string d = "/tmp/granflow-test-" + name + "-" + std::to_string(::getpid());
-  std::system(("rm -rf " + d + " && mkdir -p " + d).c_str());
-  return d;
-}
+inline std::string temp_dir(const std::string& name) { return fresh_temp_dir("granflow-test-", name); }
 
 }  // namespace granflow::test

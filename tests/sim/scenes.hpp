@@ -8,8 +8,9 @@
 
 namespace granflow::test {
 
-// With GRANFLOW_TEST_FREE_FLIGHT=jump (the ctest entry sim.jump.*), every
-// scene here runs with free-flight jumps: the hard cases must hold in both modes.
+// Every scene here runs in the default mode (free-flight jumps), or with
+// GRANFLOW_TEST_FREE_FLIGHT=step (the ctest entry sim.step.*) stepped: the
+// hard cases must hold in both modes.
 inline sim::Scene scene(std::vector<std::string> sets) {
   if (const char* mode = std::getenv("GRANFLOW_TEST_FREE_FLIGHT"); mode && *mode)
     sets.push_back(std::string("numerics.free_flight=") + mode);

@@ -13,6 +13,7 @@
 #include "libsim/core/format.hpp"
 #include "libsim/integrate/integrator.hpp"
 #include "libsim/scene/scene.hpp"
+#include "../common/temp_dir.hpp"
 
 #include <unistd.h>
 
@@ -249,7 +250,7 @@ TEST(SceneErrors, SyntaxErrorsAndRepeatedKeysAreRefused) {
 }
 
 TEST(SceneErrors, EmptyFileIsRefused) {
-  const std::string path = "/tmp/granflow-empty-" + std::to_string(::getpid()) + ".ini";
+  const std::string path = test::fresh_temp_dir("granflow-test-", "empty") + "/empty.ini";
   std::system(("printf '\\n  \\n' > " + path).c_str());
   try {
     sim::load_scene(path);

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "../common/temp_dir.hpp"
+
 namespace granflow::test {
 
 struct Shell {
@@ -29,11 +31,7 @@ inline Shell shell(const std::string& line) {
   return r;
 }
 
-inline std::string temp_dir(const std::string& name) {
-  const std::string d = "/tmp/granflow-studies-" + name + "-" + std::to_string(::getpid());
-  std::system(("rm -rf " + d + " && mkdir -p " + d).c_str());
-  return d;
-}
+inline std::string temp_dir(const std::string& name) { return fresh_temp_dir("granflow-studies-", name); }
 
 inline std::string read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
