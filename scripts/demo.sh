@@ -7,7 +7,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 GF="$BUILD_DIR/cli/granflow"
 OUT="${DEMO_OUT:-$ROOT/out/demo}"
-T_END="${DEMO_T_END:-20000}"   # about a minute per run on this machine (2 cores, one run each)
+T_END="${DEMO_T_END:-20000}"   # 19 s (rho 0.5) and 5 s (rho 1) of wall time here, one run per core
 mkdir -p "$OUT"
 echo "[demo] fig. 2 scenes to t = $T_END, output in $OUT"
 "$GF" run "$ROOT/datasets/scenes/fig2_rho0.50.ini" --set scene.t_end="$T_END" -o "$OUT/fig2_rho0.50.h5" --force &
