@@ -90,7 +90,8 @@ void check_restored(Run& run) {
     if (size.count(name) && size[name] != want)
       refuse(name, "holds " + std::to_string(size[name]) + " values where " + std::to_string(want) + " belong");
   };
-  for (const auto& [name, k] : size) {
+  for (const auto& entry : size) {
+    const std::string& name = entry.first;
     if (const std::size_t k = frame_values(name)) expect(name, k);
     else if (name.starts_with("state/") || name.starts_with("integrator/") || name.starts_with("flight/"))
       expect(name, n);

@@ -49,13 +49,14 @@ TEST(Thermo, RowsAreTheDirectComputationFromTheFrames) {
     EXPECT_EQ(steps[k], d.snapshot_step[k]);
     const auto pos = row(out, "position", k), vel = row(out, "velocity", k), om = row(out, "angular_velocity", k);
     const std::size_t n = om.size();
+    const double disks = static_cast<double>(n);
     double e = 0, sx = 0, sy = 0;
     for (std::size_t i = 0; i < n; ++i) {
       e += 0.5 * (vel[2 * i] * vel[2 * i] + vel[2 * i + 1] * vel[2 * i + 1]) + 0.5 * 0.125 * om[i] * om[i];
       sx += vel[2 * i];
       sy += vel[2 * i + 1];
     }
-    const double mx = sx / n, my = sy / n;
+    const double mx = sx / disks, my = sy / disks;
     double var = 0;
     for (std::size_t i = 0; i < n; ++i)
       var += (vel[2 * i] - mx) * (vel[2 * i] - mx) + (vel[2 * i + 1] - my) * (vel[2 * i + 1] - my);
@@ -75,10 +76,10 @@ TEST(Thermo, RowsAreTheDirectComputationFromTheFrames) {
       }
     }
     all_contacts += c;
-    EXPECT_NEAR(E[k], e / n, 1e-12 * (1 + e / n)) << "t = " << t[k];
+    EXPECT_NEAR(E[k], e / disks, 1e-12 * (1 + e / disks)) << "t = " << t[k];
     EXPECT_NEAR(ux[k], mx, 1e-12 * (1 + std::fabs(mx))) << "t = " << t[k];
     EXPECT_NEAR(uy[k], my, 1e-12 * (1 + std::fabs(my))) << "t = " << t[k];
-    EXPECT_NEAR(T[k], var / (2.0 * n), 1e-12 * (1 + var)) << "t = " << t[k];
+    EXPECT_NEAR(T[k], var / (2.0 * disks), 1e-12 * (1 + var)) << "t = " << t[k];
     EXPECT_EQ(contacts[k], c) << "t = " << t[k];
   }
   EXPECT_GT(all_contacts, 0);  // the check above counted something
