@@ -50,7 +50,8 @@ int cmd_accuracy(const std::vector<std::string>& args) {
       "report the cheapest integrator and dt meeting this relative error on every measure, and its speed-up over gear3 "
       "at dt 1e-4")("integrators", po::value(&integrators), "comma-separated (default gear3,gear6,verlet)")(
       "free-flight", po::value(&free_flights),
-      "comma-separated numerics.free_flight of the points: step, jump (default step)")(
+      "comma-separated numerics.free_flight of the points: step, jump (default step: the integrators alone; jump, the "
+      "default of a run, adds what the schedule changes and saves)")(
       "dt", po::value(&dts), "time steps: a list as for the studies (default 1e-5,4e-5,1e-4,4e-4,1e-3,2e-3)")(
       "seeds", po::value(&seeds), "seeds of the flow measure (default 4; --full 8)")(
       "t-flow", po::value(&t_flow), "length of each flow run (default 100; --full 400)")(
