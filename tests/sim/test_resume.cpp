@@ -16,10 +16,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// About 2.5 s of work on a quiet machine, checkpointed every 20 time units:
-// a kill 1 s after the start lands mid-run with room to spare on a faster
-// machine or engine (at t_end = 800 the run took 1.0 s, and the late kill
-// raced its end).
+// About 3.5 s of work on a quiet machine with jumps (the default),
+// checkpointed every 20 time units: a kill 1 s after the start lands mid-run
+// with room to spare on a faster machine or engine (at t_end = 800 stepped
+// the run took 1.0 s, and at 2000 with jumps 0.5 s: the late kill raced its end).
 const std::string kScene =
     "--set scene.rho=1.0 --set scene.t_end=10000 --set output.checkpoint_every=20 --set output.snapshot_every=7 "
     "--set output.track=1,5 -q";
@@ -95,6 +95,36 @@ TEST(KilledRun, MidCheckpointWriteLeavesThePreviousCheckpointWhole) {
   expect_same_run(whole, out);
 }
 
+// A run file and checkpoint written before numerics.free_flight existed
+// name no mode: their run was stepped, and is resumed stepped, to the bits
+// of a whole stepped run (read as the default, jumps, it would look for the
+// schedule's arrays a stepped checkpoint does not hold).
+TEST(Resume, ACheckpointNamingNoModeResumesStepped) {
+  const std::string dir = test::temp_dir("nomode");
+  const std::string scene =
+      "--set scene.rho=1.0 --set scene.t_end=60 --set output.checkpoint_every=10 --set output.snapshot_every=7 "
+      "--set numerics.free_flight=step -q";
+  const std::string whole = dir + "/whole.h5", out = dir + "/old.h5";
+  ASSERT_EQ(test::granflow("run " + scene + " -o " + whole).code, 0);
+  const auto killed = test::granflow_shell("GRANFLOW_FAULT_KILL_IN_CHECKPOINT=3 " + std::string(GRANFLOW_BIN) + " run " +
+                                           scene + " -o " + out);
+  ASSERT_EQ(killed.code, 137) << killed.output;
+  // What an engine before the key wrote: no free_flight line, no typed attribute.
+  for (const std::string& f : {out + ".partial", out + ".ckpt"}) {
+    sim::h5::Handle h = sim::h5::open_file_rw(f);
+    std::string text = sim::h5::read_attr_string(h, "scene_text");
+    const std::string line = "free_flight = step\n";
+    const std::size_t at = text.find(line);
+    ASSERT_NE(at, std::string::npos) << f;
+    text.erase(at, line.size());
+    sim::h5::write_attr(h, "scene_text", text);
+    if (sim::h5::has_attr(h, "numerics.free_flight")) H5Adelete(h, "numerics.free_flight");
+  }
+  const auto resumed = test::granflow("run --resume " + out + " -q");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  expect_same_run(whole, out);
+}
+
 TEST(Resume, AFinishedRunSaysSoAndIsLeftAlone) {
   const std::string dir = test::temp_dir("finished");
   const std::string whole = reference(dir);
@@ -148,6 +178,28 @@ TEST(Extend, AFinishedRunExtendedGivesTheBitsOfOneLongRun) {
   EXPECT_EQ(sim::read_run_file(dir + "/a.h5").energy_time.back(), 100.0);
   ASSERT_EQ(test::granflow("run --resume " + dir + "/b.h5 --set scene.t_end=300 -q").code, 0);
   EXPECT_EQ(test::differing_datasets(dir + "/long.h5", dir + "/b.h5"), std::vector<std::string>{});
+}
+
+// A finished run from an engine before numerics.free_flight names no mode:
+// extended, it goes on stepped, as it was made.
+TEST(Extend, AFinishedRunNamingNoModeGoesOnStepped) {
+  const std::string dir = test::temp_dir("extendold");
+  const std::string stepped = kExtendScene + " --set numerics.free_flight=step";
+  ASSERT_EQ(test::granflow("run " + stepped + " --set scene.t_end=200 -o " + dir + "/long.h5").code, 0);
+  const std::string old = dir + "/old.h5";
+  ASSERT_EQ(test::granflow("run " + stepped + " --set scene.t_end=100 -o " + old).code, 0);
+  {
+    sim::h5::Handle h = sim::h5::open_file_rw(old);
+    std::string text = sim::h5::read_attr_string(h, "scene_text");
+    const std::size_t at = text.find("free_flight = step\n");
+    ASSERT_NE(at, std::string::npos);
+    text.erase(at, std::string("free_flight = step\n").size());
+    sim::h5::write_attr(h, "scene_text", text);
+    if (sim::h5::has_attr(h, "numerics.free_flight")) H5Adelete(h, "numerics.free_flight");
+  }
+  const auto e = test::granflow("run --resume " + old + " --set scene.t_end=200 -q");
+  ASSERT_EQ(e.code, 0) << e.output;
+  EXPECT_EQ(test::differing_datasets(dir + "/long.h5", old), std::vector<std::string>{});
 }
 
 TEST(Extend, RefusesWhatCannotBeExtended) {
