@@ -111,14 +111,6 @@ std::pair<Throughput, Throughput> measure_step_and_jump(Scene scene, const State
   return {a, b};
 }
 
-Throughput measure_throughput(const Scene& scene, double warmup_time, std::int64_t steps, int repeats) {
-  Run run(scene);
-  run.advance(std::llround(warmup_time / scene.dt));
-  Throughput out = time_windows(run, scene, steps, repeats);
-  out.warmup_time = warmup_time;
-  return out;
-}
-
 Throughput measure_throughput_from(const Scene& scene, const State& start, std::int64_t steps, int repeats) {
   Run run(scene);
   run.adopt(start);

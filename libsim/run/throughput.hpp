@@ -47,10 +47,9 @@ struct Throughput {
   std::string composition;
 };
 
-// Warms the scene up for warmup_time, then times `repeats` windows of `steps`.
-Throughput measure_throughput(const Scene& scene, double warmup_time, std::int64_t steps, int repeats);
-// The same from a given configuration (another run's state), so that scenes
-// which differ in their effects are timed on the same disks.
+// Times `repeats` windows of `steps` from a given configuration (another
+// run's state), so that scenes which differ in their effects are timed on the
+// same disks.
 Throughput measure_throughput_from(const Scene& scene, const State& start, std::int64_t steps, int repeats);
 // The scene stepped and with jumps, from the same configuration, their windows
 // interleaved (step, jump, step, ...) so a noisy machine slows both alike.
