@@ -56,15 +56,18 @@ std::string sets_note(const std::vector<std::string>& sets) {
   return s;
 }
 
-// The warm-up before the windows steps every disk, whatever the default
-// mode or the user's keys: the flows are chaotic, so a warm-up with jumps
-// reaches another configuration at the same time (as valid, but with other
-// contacts), and every version's windows would start from a different one.
+// The state after a warm-up of warmup_time, which steps every disk whatever
+// the default mode or the user's keys: the flows are chaotic, so a warm-up
+// with jumps reaches another configuration at the same time (as valid, but
+// with other contacts), and every version's windows would start from a
+// different one.
 // Stepped, the windows start where they always have (fig4 at t = 20: 0.0352
 // contacts per disk-step; from a warm-up with jumps 0.0329, and 10% higher rates).
-sim::Scene warm_up_scene(sim::Scene s) {
+sim::State warmed_up(sim::Scene s, double warmup_time) {
   s.free_flight = sim::FreeFlightMode::step;
-  return s;
+  sim::Run warm(s);
+  warm.advance(std::llround(warmup_time / s.dt));
+  return warm.state();
 }
 
 // The free-flight table: each scene stepped and with jumps from one
@@ -120,9 +123,7 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, const s
     }
     const sim::Scene scene = sim::parse_scene_text("", b.name, sets);
     if (!json) std::fprintf(stderr, "bench %s ...\n", b.name);
-    sim::Run warm(warm_up_scene(scene));
-    warm.advance(std::llround(b.warmup / scene.dt));
-    rows.push_back(sim::measure_step_and_jump(scene, warm.state(), b.steps, repeats));
+    rows.push_back(sim::measure_step_and_jump(scene, warmed_up(scene, b.warmup), b.steps, repeats));
   }
   if (!only.empty() && rows.empty()) throw sim::InputError("--only: no such bench scene");
   if (json) {
@@ -226,17 +227,13 @@ int cmd_bench(const std::vector<std::string>& args) {
     const sim::Scene scene = sim::parse_scene_text("", b.name, bench_keys(b.sets, b.name, user_sets));
     if (!json) std::fprintf(stderr, "bench %s ...\n", b.name);
     if (scene.n < 10) {  // a lone disk steps so fast that a window of `steps` is too short to time
-      sim::Run lone(warm_up_scene(scene));
-      lone.advance(std::llround(warmup / scene.dt));
-      results.push_back(sim::measure_throughput_from(scene, lone.state(), steps * 100, repeats));
+      results.push_back(sim::measure_throughput_from(scene, warmed_up(scene, warmup), steps * 100, repeats));
       continue;
     }
     if (!warm) {
       // The warm-up under the user's keys too (stepped, as above).
-      sim::Run fig4(warm_up_scene(
-          sim::parse_scene_text("", "fig4", bench_keys(bench_scenes().front().sets, nullptr, user_sets))));
-      fig4.advance(std::llround(warmup / fig4.scene().dt));
-      warm = fig4.state();
+      warm = warmed_up(sim::parse_scene_text("", "fig4", bench_keys(bench_scenes().front().sets, nullptr, user_sets)),
+                       warmup);
     }
     results.push_back(sim::measure_throughput_from(scene, *warm, steps, repeats));
   }

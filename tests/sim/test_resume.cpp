@@ -49,6 +49,21 @@ std::string reference(const std::string& dir) {
   return out;
 }
 
+// A stepped run's file as an engine before numerics.free_flight wrote it: no
+// free_flight line in its scene_text, no typed attribute. False if the file
+// did not name `step`.
+bool name_no_mode(const std::string& path) {
+  sim::h5::Handle h = sim::h5::open_file_rw(path);
+  std::string text = sim::h5::read_attr_string(h, "scene_text");
+  const std::string line = "free_flight = step\n";
+  const std::size_t at = text.find(line);
+  if (at == std::string::npos) return false;
+  text.erase(at, line.size());
+  sim::h5::write_attr(h, "scene_text", text);
+  if (sim::h5::has_attr(h, "numerics.free_flight")) H5Adelete(h, "numerics.free_flight");
+  return true;
+}
+
 }  // namespace
 
 class KilledRun : public ::testing::TestWithParam<const char*> {};
@@ -109,17 +124,7 @@ TEST(Resume, ACheckpointNamingNoModeResumesStepped) {
   const auto killed = test::granflow_shell("GRANFLOW_FAULT_KILL_IN_CHECKPOINT=3 " + std::string(GRANFLOW_BIN) + " run " +
                                            scene + " -o " + out);
   ASSERT_EQ(killed.code, 137) << killed.output;
-  // What an engine before the key wrote: no free_flight line, no typed attribute.
-  for (const std::string& f : {out + ".partial", out + ".ckpt"}) {
-    sim::h5::Handle h = sim::h5::open_file_rw(f);
-    std::string text = sim::h5::read_attr_string(h, "scene_text");
-    const std::string line = "free_flight = step\n";
-    const std::size_t at = text.find(line);
-    ASSERT_NE(at, std::string::npos) << f;
-    text.erase(at, line.size());
-    sim::h5::write_attr(h, "scene_text", text);
-    if (sim::h5::has_attr(h, "numerics.free_flight")) H5Adelete(h, "numerics.free_flight");
-  }
+  for (const std::string& f : {out + ".partial", out + ".ckpt"}) ASSERT_TRUE(name_no_mode(f)) << f;
   const auto resumed = test::granflow("run --resume " + out + " -q");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   expect_same_run(whole, out);
@@ -188,15 +193,7 @@ TEST(Extend, AFinishedRunNamingNoModeGoesOnStepped) {
   ASSERT_EQ(test::granflow("run " + stepped + " --set scene.t_end=200 -o " + dir + "/long.h5").code, 0);
   const std::string old = dir + "/old.h5";
   ASSERT_EQ(test::granflow("run " + stepped + " --set scene.t_end=100 -o " + old).code, 0);
-  {
-    sim::h5::Handle h = sim::h5::open_file_rw(old);
-    std::string text = sim::h5::read_attr_string(h, "scene_text");
-    const std::size_t at = text.find("free_flight = step\n");
-    ASSERT_NE(at, std::string::npos);
-    text.erase(at, std::string("free_flight = step\n").size());
-    sim::h5::write_attr(h, "scene_text", text);
-    if (sim::h5::has_attr(h, "numerics.free_flight")) H5Adelete(h, "numerics.free_flight");
-  }
+  ASSERT_TRUE(name_no_mode(old));
   const auto e = test::granflow("run --resume " + old + " --set scene.t_end=200 -q");
   ASSERT_EQ(e.code, 0) << e.output;
   EXPECT_EQ(test::differing_datasets(dir + "/long.h5", old), std::vector<std::string>{});
