@@ -70,6 +70,36 @@ sim::State warmed_up(sim::Scene s, double warmup_time) {
   return warm.state();
 }
 
+// A user's scene file (--scene): its own keys, then the --set keys. It is
+// timed after a stepped warm-up of --warmup from its own start (initial.from
+// included), in windows of --steps; a scene of fewer than 10 disks steps so
+// fast that its windows are 100 times longer, as the built-in lone disk's.
+struct UserScene {
+  std::string path;
+  sim::Scene scene;
+  long long steps;
+};
+std::vector<UserScene> user_scenes(const std::vector<std::string>& paths, const std::vector<std::string>& user_sets,
+                                   long long steps) {
+  std::vector<UserScene> out;
+  for (const auto& path : paths) {
+    sim::Scene scene = sim::load_scene(path, user_sets);
+    for (const auto& u : out)
+      if (u.scene.name == scene.name)
+        throw sim::InputError("--scene: '" + u.path + "' and '" + path + "' are both named '" + scene.name +
+                              "' (scene.name); the bench's rows are keyed by it");
+    const long long window = scene.n < 10 ? steps * 100 : steps;
+    out.push_back({path, std::move(scene), window});
+  }
+  return out;
+}
+
+// Whether a built-in scene is benched: named by --only, or every one when
+// neither --only nor --scene is given (--scene alone benches the user's only).
+bool benched(const char* name, const std::vector<std::string>& only, bool user_scenes) {
+  return only.empty() ? !user_scenes : std::find(only.begin(), only.end(), name) != only.end();
+}
+
 // The free-flight table: each scene stepped and with jumps from one
 // configuration (its own warm-up), windows interleaved.
 struct FlightScene {
@@ -108,10 +138,10 @@ const std::vector<FlightScene>& flight_scenes() {
 }
 
 int bench_free_flight(int repeats, const std::vector<std::string>& only, const std::vector<std::string>& user_sets,
-                      bool json) {
+                      const std::vector<UserScene>& users, double warmup, bool json) {
   std::vector<std::pair<sim::Throughput, sim::Throughput>> rows;
   for (const auto& b : flight_scenes()) {
-    if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
+    if (!benched(b.name, only, !users.empty())) continue;
     std::vector<std::string> sets = bench_keys(b.sets, b.name, user_sets);
     if (b.state) {
       const std::string path = stored_state(b.state);
@@ -126,6 +156,10 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, const s
     rows.push_back(sim::measure_step_and_jump(scene, warmed_up(scene, b.warmup), b.steps, repeats));
   }
   if (!only.empty() && rows.empty()) throw sim::InputError("--only: no such bench scene");
+  for (const auto& u : users) {
+    if (!json) std::fprintf(stderr, "bench %s (%s) ...\n", u.scene.name.c_str(), u.path.c_str());
+    rows.push_back(sim::measure_step_and_jump(u.scene, warmed_up(u.scene, warmup), u.steps, repeats));
+  }
   if (json) {
     std::printf("{\n");
     for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -192,7 +226,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   int repeats = 5;
   long long steps = 20000;
   double warmup = 20.0;
-  std::vector<std::string> only, user_sets;
+  std::vector<std::string> only, user_sets, scene_paths;
   opts.add_options()("help,h", "this help")("json", "print JSON: one object per scene, keyed by name")(
       "repeats", po::value(&repeats), "timed windows per scene (median reported; default 5)")(
       "steps", po::value(&steps), "steps per timed window (default 20000)")(
@@ -202,7 +236,11 @@ int cmd_bench(const std::vector<std::string>& args) {
       "a scene key for every bench scene, after the scene's own: section.key=value (repeatable), "
       "e.g. --only dense_flow --set scene.sin_theta=0.4 for another point of the phase diagram")(
       "free-flight", "the free-flight table: each scene stepped and with jumps (numerics.free_flight), "
-                     "interleaved, with the share of disk-steps stepped and in contact");
+                     "interleaved, with the share of disk-steps stepped and in contact")(
+      "scene", po::value(&scene_paths)->composing(),
+      "bench this scene file too (repeatable; the built-in scenes then only if named by --only): "
+      "with --free-flight stepped and with jumps, else in its own mode; after a stepped warm-up of "
+      "--warmup from its own start, windows of --steps (100 times longer for fewer than 10 disks)");
   const po::variables_map vm = parse_command_line(args, opts);
   if (vm.count("help")) {
     std::cout << opts << "\nScenes:\n";
@@ -215,7 +253,8 @@ int cmd_bench(const std::vector<std::string>& args) {
   if (steps < 1) throw sim::InputError("--steps " + std::to_string(steps) + ": must be at least 1");
   if (!(warmup >= 0)) throw sim::InputError("--warmup " + std::to_string(warmup) + ": must be >= 0");
   const bool json = vm.count("json") > 0;
-  if (vm.count("free-flight")) return bench_free_flight(repeats, only, user_sets, json);
+  const std::vector<UserScene> users = user_scenes(scene_paths, user_sets, steps);
+  if (vm.count("free-flight")) return bench_free_flight(repeats, only, user_sets, users, warmup, json);
 
   // The fig4 variants are timed on one configuration: fig4 warmed up to
   // t = warmup, so the table shows what each effect costs on the same disks
@@ -223,7 +262,7 @@ int cmd_bench(const std::vector<std::string>& args) {
   std::vector<sim::Throughput> results;
   std::optional<sim::State> warm;
   for (const auto& b : bench_scenes()) {
-    if (!only.empty() && std::find(only.begin(), only.end(), b.name) == only.end()) continue;
+    if (!benched(b.name, only, !users.empty())) continue;
     const sim::Scene scene = sim::parse_scene_text("", b.name, bench_keys(b.sets, b.name, user_sets));
     if (!json) std::fprintf(stderr, "bench %s ...\n", b.name);
     if (scene.n < 10) {  // a lone disk steps so fast that a window of `steps` is too short to time
@@ -238,6 +277,10 @@ int cmd_bench(const std::vector<std::string>& args) {
     results.push_back(sim::measure_throughput_from(scene, *warm, steps, repeats));
   }
   if (!only.empty() && results.empty()) throw sim::InputError("--only: no such bench scene");
+  for (const auto& u : users) {
+    if (!json) std::fprintf(stderr, "bench %s (%s) ...\n", u.scene.name.c_str(), u.path.c_str());
+    results.push_back(sim::measure_throughput_from(u.scene, warmed_up(u.scene, warmup), u.steps, repeats));
+  }
   const double ref = results.empty() ? 0.0 : results.front().median();
   if (json) {
     std::printf("{\n");
@@ -248,16 +291,17 @@ int cmd_bench(const std::vector<std::string>& args) {
                   t.scene.c_str(), t.median(), t.cpu_median(), static_cast<long long>(t.n),
                   static_cast<long long>(t.steps_per_repeat), t.warmup_time);
       for (std::size_t k = 0; k < t.rates.size(); ++k) std::printf("%s%.6g", k ? ", " : "", t.rates[k]);
-      std::printf("], \"composition\": \"%s\"}%s\n", t.composition.c_str(), r + 1 < results.size() ? "," : "");
+      std::printf("], \"free_flight\": \"%s\", \"composition\": \"%s\"}%s\n", t.free_flight.c_str(), t.composition.c_str(),
+                  r + 1 < results.size() ? "," : "");
     }
     std::printf("}\n");
   } else {
     std::printf("granflow %s (%s), one core, median of %d windows after t = %g of warm-up%s\n\n", kVersion, kGitCommit,
                 repeats, warmup, sets_note(user_sets).c_str());
-    std::printf("%-16s %6s %14s %14s %10s\n", "scene", "n", "mps/s (wall)", "mps/s (cpu)", "vs first");
+    std::printf("%-16s %6s %14s %14s %10s %12s\n", "scene", "n", "mps/s (wall)", "mps/s (cpu)", "vs first", "free flight");
     for (const auto& t : results)
-      std::printf("%-16s %6lld %14.3e %14.3e %10.2f\n", t.scene.c_str(), static_cast<long long>(t.n), t.median(),
-                  t.cpu_median(), ref > 0 ? t.median() / ref : 0.0);
+      std::printf("%-16s %6lld %14.3e %14.3e %10.2f %12s\n", t.scene.c_str(), static_cast<long long>(t.n), t.median(),
+                  t.cpu_median(), ref > 0 ? t.median() / ref : 0.0, t.free_flight.c_str());
     std::printf("\nmps: moving-particle-steps (disks x steps). cpu: per second of CPU time of the benchmark thread,\n"
                 "which other processes on a loaded machine do not take away.\n");
   }

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -225,4 +227,66 @@ TEST(Cli, BenchSetChangesTheBenchedSceneAndSaysSo) {
   const auto bad = test::granflow("bench --free-flight --only regime_C --set scene.bogus=1");
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_EQ(bad.output, "granflow bench: error: unknown key 'scene.bogus' in --set (see `granflow keys`)\n");
+}
+
+// The number after "key": in the bench's JSON object for `scene` (NaN if absent).
+static double bench_number(const std::string& json, const std::string& scene, const std::string& key) {
+  const std::size_t at = json.find("\"" + scene + "\": {");
+  if (at == std::string::npos) return std::nan("");
+  const std::size_t k = json.find("\"" + key + "\": ", at);
+  if (k == std::string::npos || k > json.find('}', at)) return std::nan("");
+  return std::strtod(json.c_str() + k + key.size() + 4, nullptr);
+}
+
+// bench --scene: a user's own scene file is timed (alone, unless --only names
+// built-in scenes too), with --set on top, its warm-up and window as given,
+// and the free-flight table's shares obey what they count: a disk-step in
+// contact is a stepped one.
+TEST(Cli, BenchTimesAUsersSceneFile) {
+  const std::string dir = test::temp_dir("bench_scene");
+  const std::string box = dir + "/box.ini", lone = dir + "/lone.ini", twin = dir + "/twin.ini";
+  std::ofstream(box) << "[scene]\nname = my_box\nn_s = 40\nn = 30\nsin_theta = 0.4\n";
+  std::ofstream(lone) << "[scene]\nname = my_disk\nn = 1\nsin_theta = 0.3\n[initial]\nu0 = 3\n";
+  std::ofstream(twin) << "[scene]\nname = my_box\nn = 5\n";
+
+  const auto f = test::granflow("bench --free-flight --scene " + box + " --scene " + lone +
+                                " --repeats 1 --steps 300 --warmup 0.5 --json");
+  ASSERT_EQ(f.code, 0) << f.output;
+  EXPECT_EQ(f.output.find("fig2_rho1"), std::string::npos) << "built-in scenes ran without --only:\n" << f.output;
+  EXPECT_EQ(bench_number(f.output, "my_box", "n"), 30.0) << f.output;
+  EXPECT_EQ(bench_number(f.output, "my_box", "warmup_time"), 0.5);
+  EXPECT_EQ(bench_number(f.output, "my_box", "steps_per_repeat"), 300.0);
+  EXPECT_EQ(bench_number(f.output, "my_disk", "n"), 1.0);
+  EXPECT_EQ(bench_number(f.output, "my_disk", "steps_per_repeat"), 30000.0);  // 100 times: a lone disk
+  for (const std::string scene : {"my_box", "my_disk"}) {
+    const double stepped = bench_number(f.output, scene, "stepped_share");
+    const double contact = bench_number(f.output, scene, "contact_share");
+    EXPECT_GT(stepped, 0.0) << scene;
+    EXPECT_LE(stepped, 1.0) << scene;
+    EXPECT_GE(contact, 0.0) << scene;
+    EXPECT_LE(contact, stepped) << scene;
+  }
+
+  const auto both = test::granflow("bench --free-flight --only regime_C --scene " + box +
+                                   " --repeats 1 --steps 300 --warmup 0.5 --set scene.n=12 --json");
+  ASSERT_EQ(both.code, 0) << both.output;
+  EXPECT_EQ(bench_number(both.output, "my_box", "n"), 12.0) << both.output;  // --set on top of the file
+  EXPECT_EQ(bench_number(both.output, "regime_C", "n"), 12.0) << both.output;
+
+  // The plain table: the scene in its own mode, which the row names.
+  const auto plain = test::granflow("bench --scene " + box + " --repeats 1 --steps 300 --warmup 0.5 --json");
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("\"free_flight\": \"jump\""), std::string::npos) << plain.output;
+  const auto stepped = test::granflow("bench --scene " + box +
+                                      " --repeats 1 --steps 300 --warmup 0.5 --set numerics.free_flight=step --json");
+  ASSERT_EQ(stepped.code, 0) << stepped.output;
+  EXPECT_NE(stepped.output.find("\"free_flight\": \"step\""), std::string::npos) << stepped.output;
+
+  const auto missing = test::granflow("bench --scene " + dir + "/none.ini");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.output, "granflow bench: error: cannot open scene file '" + dir + "/none.ini'\n");
+  const auto same = test::granflow("bench --free-flight --scene " + box + " --scene " + twin);
+  EXPECT_EQ(same.code, 2);
+  EXPECT_EQ(same.output, "granflow bench: error: --scene: '" + box + "' and '" + twin +
+                             "' are both named 'my_box' (scene.name); the bench's rows are keyed by it\n");
 }
