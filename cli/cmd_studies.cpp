@@ -41,7 +41,7 @@ void add_common(po::options_description& d, Common& c) {
       "plots", po::value(&c.plots), "DIR for the figures (gnuplot: PNG and SVG, with their scripts and data)")(
       "seed", po::value(&c.seed), "the study's seed; every task's seed derives from it and the task's id (default 1)")(
       "reference", po::value(&c.reference), "the paper's results (default datasets/reference/paper.ini)")(
-      "set", po::value(&c.sets)->composing(), "a scene key for every run: section.key=value (repeatable; the study's own keys win)")(
+      "set", po::value(&c.sets)->composing(), "a scene key for every run: section.key=value (repeatable; a key the study sets itself is refused)")(
       "quiet,q", "no progress on stderr");
 }
 
@@ -217,6 +217,7 @@ int cmd_scaling_study(const std::vector<std::string>& args) {
       "rho", po::value<std::string>(), "densities (default 0.75)")("seeds", po::value(&o.seeds), "runs per (L, rho) (default 2)")(
       "t-end", po::value(&o.t_end), "length of each run (default 3000)")(
       "sin-theta", po::value(&o.sin_theta), "slope of every run (default 0.45)")(
+      "alpha", po::value(&o.alpha), "drop height spread: y(0) = 1.002 + alpha xi (default 3)")(
       "transient", po::value(&o.transient), "analysis starts at this time (default 300)")(
       "snapshot-every", po::value(&o.snapshot_every), "frames for the cluster geometry (default 10)")(
       "paper", "the paper-size setting (other options still override)");

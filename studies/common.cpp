@@ -34,6 +34,32 @@ sim::Scene validated(sim::Scene s) {
   return s;
 }
 
+sim::Scene validated(sim::Scene s, const StudyOptions& o) {
+  s = validated(std::move(s));
+  if (o.sets.empty()) return s;
+  // Each key applied again: one the study set after it changes the scene
+  // once more (a key it left alone, or set to the same value, does not).
+  const std::string text = sim::scene_text(s);
+  for (const std::string& set : o.sets) {
+    sim::Scene again = s;
+    sim::apply_override(again, set);
+    bool changed = true;  // a key that the validated scene refuses now was overridden too (say, rho for a study's n)
+    try {
+      sim::validate(again);
+      changed = sim::scene_text(again) != text;
+    } catch (const sim::InputError&) {
+    }
+    if (!changed) continue;
+    const std::string key = set.substr(0, set.find('='));
+    const sim::Keyword* k = sim::find_keyword(key);  // the study's value, as its stored text holds it
+    const std::string now = k && sim::recorded(*k, s) ? std::string(k->key) + " = " + k->get(s) : std::string();
+    throw sim::InputError("--set " + set + ": the study sets " + key + " itself" +
+                          (now.empty() ? std::string() : " (here " + now + ")") +
+                          ", so the key would be ignored; the study's own options set it (--help)");
+  }
+  return s;
+}
+
 double disk_steps(const sim::Scene& s) { return static_cast<double>(s.n) * static_cast<double>(s.total_steps()); }
 
 EnsembleOutcome run_study(const std::string& label, const StudyOptions& o, const std::vector<Task>& tasks,

@@ -55,6 +55,10 @@ T& find_or_add(std::vector<T>& items, Same same, bool& created) {
 // task's input, sim::scene_text).
 sim::Scene user_scene(const StudyOptions& o);
 sim::Scene validated(sim::Scene s);
+// validated, and the user's --set keys checked against what the study set
+// after them: a key the study overrode would be dropped without a word, so it
+// is refused, naming the key and the value the study gave it.
+sim::Scene validated(sim::Scene s, const StudyOptions& o);
 // A task's cost estimate for the runner (Task::cost): its disks times its steps.
 double disk_steps(const sim::Scene& s);
 // user_scene with what regimes, phase diagram and scaling share: the paper's

@@ -46,7 +46,7 @@ sim::Scene point_scene(const PhaseDiagramOptions& o, const Spec& sp, std::uint64
   s.stop_mean_E_above = o.accelerated_above;
   s.stop_mean_E_below = o.static_below;
   s.stop_below_after = o.below_after;
-  return validated(std::move(s));
+  return validated(std::move(s), o.study);
 }
 
 bool near(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }

@@ -50,7 +50,7 @@ sim::Scene start_scene(const RegimesOptions& o, const Start& st, std::uint64_t s
   s.u0 = st.u0;
   s.v0 = st.v0;
   s.snapshot_every = 0.0;
-  return validated(std::move(s));
+  return validated(std::move(s), o.study);
 }
 
 // One start, followed in chunks of 0.01 time: E, and x unwrapped across the

@@ -33,7 +33,7 @@ sim::Scene free_pair_scene(const RestitutionOptions& o, double speed, double dt,
   s.track = {1, 2};
   s.snapshot_every = 0.0;
   s.dt = dt;
-  return validated(std::move(s));
+  return validated(std::move(s), o.study);
 }
 
 sim::Scene glued_scene(const RestitutionOptions& o, double speed, double dt, double gap) {
@@ -50,7 +50,7 @@ sim::Scene glued_scene(const RestitutionOptions& o, double speed, double dt, dou
   s.list_v = {-speed};
   s.snapshot_every = 0.0;
   s.dt = dt;
-  return validated(std::move(s));
+  return validated(std::move(s), o.study);
 }
 
 // One collision: steps until the contact has begun and ended; e_n from the

@@ -103,6 +103,13 @@ struct Shared {
   std::exception_ptr error;
   std::atomic<bool> abort{false};
 
+  void fail(std::exception_ptr e) {
+    std::lock_guard lock(m);
+    --running;
+    if (!error) error = std::move(e);
+    abort = true;
+  }
+
   // Runs task i here and stores its result (file and memory).
   void execute(std::size_t i) {
     {
@@ -118,11 +125,13 @@ struct Shared {
       (*results)[i] = std::move(back);
       ++done;
       --running;
+    } catch (const sim::InputError& e) {
+      // One run of many refused its input (a seed's initial condition with
+      // no room for its disks, say): the message names the task, so the user
+      // knows which point and seed, as the MPI workers' message does.
+      fail(std::make_exception_ptr(sim::InputError("task " + (*tasks)[i].id + ": " + e.what())));
     } catch (...) {
-      std::lock_guard lock(m);
-      --running;
-      if (!error) error = std::current_exception();
-      abort = true;
+      fail(std::current_exception());
     }
     cv.notify_all();
   }

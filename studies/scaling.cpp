@@ -44,7 +44,7 @@ sim::Scene run_scene(const ScalingOptions& o, const Spec& sp, std::uint64_t seed
   s.snapshot_every = o.snapshot_every;
   s.track = {1};
   s.flux_x.reset();
-  return validated(std::move(s));
+  return validated(std::move(s), o.study);
 }
 
 }  // namespace

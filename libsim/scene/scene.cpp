@@ -512,6 +512,13 @@ void validate(Scene& s) {
   }
 }
 
+bool recorded(const Keyword& k, const Scene& s) {
+  if (k.section == "scene" && k.key == "rho") return false;  // n is the resolved one; rho = n / L follows
+  const bool list_key = k.section == "initial" && (k.key == "x" || k.key == "y" || k.key == "u" || k.key == "v" ||
+                                                   k.key == "omega");
+  return !(s.layout == Layout::paper && list_key);  // the lists mean nothing for the paper layout
+}
+
 std::string scene_text(const Scene& s) {
   std::string out, section;
   for (const auto& k : kKeywords) {
@@ -520,11 +527,7 @@ std::string scene_text(const Scene& s) {
       out += out.empty() ? "[" : "\n[";
       out += section + "]\n";
     }
-    if (k.section == "scene" && k.key == "rho") continue;  // n is the resolved one; rho = n / L follows
-    const bool list_key = k.section == "initial" && (k.key == "x" || k.key == "y" || k.key == "u" || k.key == "v" ||
-                                                     k.key == "omega");
-    if (s.layout == Layout::paper && list_key) continue;  // the lists mean nothing for the paper layout
-    out += std::string(k.key) + " = " + k.get(s) + "\n";
+    if (recorded(k, s)) out += std::string(k.key) + " = " + k.get(s) + "\n";
   }
   return out;
 }

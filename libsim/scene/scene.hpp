@@ -134,6 +134,9 @@ void validate(Scene& s);
 
 // Every key with its effective value, as INI text that load_scene reads back.
 std::string scene_text(const Scene& s);
+// Whether scene_text holds key k for this scene (rho is held as n; the list
+// keys only for a list layout).
+bool recorded(const Keyword& k, const Scene& s);
 std::string keywords_help();
 
 // The value's name in a scene file (what scene_text() writes).

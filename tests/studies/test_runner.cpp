@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <stdexcept>
 #include <thread>
 
 #include "studies/regimes.hpp"
@@ -78,6 +79,75 @@ TEST(Runner, ResultsInTaskOrderWhateverTheThreads) {
   }
   EXPECT_EQ(texts[0], texts[1]);
   EXPECT_EQ(texts[0], texts[2]);
+}
+
+// A task whose input is refused stops the study with the task named (its
+// point and seed), still an input error (exit 2); any other failure passes
+// through as it was. The tasks finished before it are kept.
+TEST(Runner, ARefusedTaskIsNamedInTheError) {
+  const auto t = tasks(4);
+  const std::string dir = granflow::test::temp_dir("refused");
+  RunnerOptions o;
+  o.quiet = true;
+  o.jobs = 1;
+  o.dir = dir;
+  auto work = [&](std::size_t i) {
+    if (i == 2) throw granflow::sim::InputError("scene.rho = 9: no place for disk 3");
+    return fake(i, 4);
+  };
+  try {
+    (void)run_ensemble(t, work, o);
+    FAIL() << "no error";
+  } catch (const granflow::sim::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "task task2: scene.rho = 9: no place for disk 3");
+  }
+  EXPECT_EQ(task_files(dir), 2u);  // tasks 0 and 1, run before it on one worker
+  o.dir.clear();
+  try {
+    (void)run_ensemble(t, [&](std::size_t i) -> Record {
+      if (i == 1) throw std::runtime_error("out of cheese");
+      return fake(i, 4);
+    }, o);
+    FAIL() << "no error";
+  } catch (const granflow::sim::InputError&) {
+    FAIL() << "a failure that is not the input's became an input error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "out of cheese");
+  }
+}
+
+// A study whose seed draws no room for its disks says which run, and exits 2.
+TEST(Runner, AStudyNamesTheRunWhoseInitialConditionFailed) {
+  const std::string dir = granflow::test::temp_dir("no-room");
+  const auto r = granflow::test::shell(kGranflow + " scaling-study --L 10.02 --rho 3 --seeds 1 --t-end 2 --transient 1 -j 1 -q -o " +
+                                       dir + " 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_EQ(r.out, "granflow scaling-study: error: task L10.02_rho3_s0: scene.rho = 2.9940119760479043: no place for disk "
+                   "20 without overlap after 1000 draws; rho is too high for alpha = 3 (raise scene.alpha)\n");
+}
+
+// A --set key that the study then sets itself would be dropped without a
+// word: it is refused, naming the key and the study's value; a key the study
+// leaves alone is taken. The placement failure above is cured by the study's
+// own option (--alpha), which its message leads to.
+TEST(Runner, AStudyRefusesASetKeyItWouldOverride) {
+  const std::string small = " scaling-study --L 10.02 --rho 3 --seeds 1 --t-end 2 --transient 1 -j 1 -q";
+  const auto alpha = granflow::test::shell(kGranflow + small + " --set scene.alpha=8 2>&1");
+  EXPECT_EQ(alpha.code, 2) << alpha.out;
+  EXPECT_EQ(alpha.out, "granflow scaling-study: error: --set scene.alpha=8: the study sets scene.alpha itself (here "
+                       "alpha = 3), so the key would be ignored; the study's own options set it (--help)\n");
+  // A value the study's scene could not even take is refused the same way, not by its own error.
+  const auto rho = granflow::test::shell(kGranflow + small + " --set scene.rho=100 2>&1");
+  EXPECT_EQ(rho.code, 2) << rho.out;
+  EXPECT_EQ(rho.out, "granflow scaling-study: error: --set scene.rho=100: the study sets scene.rho itself, so the key "
+                     "would be ignored; the study's own options set it (--help)\n");  // rho is stored as n: no line to quote
+  const auto cured = granflow::test::shell(kGranflow + small + " --alpha 8 --set numerics.free_flight=step 2>&1");
+  EXPECT_EQ(cured.code, 0) << cured.out;
+  EXPECT_NE(cured.out.find("10.02    3     0  30  completed"), std::string::npos) << cured.out;
+  const auto t_end = granflow::test::shell(kGranflow + kSmall + " --set scene.t_end=5 2>&1");
+  EXPECT_EQ(t_end.code, 2) << t_end.out;
+  EXPECT_EQ(t_end.out, "granflow regimes: error: --set scene.t_end=5: the study sets scene.t_end itself (here t_end = "
+                       "150), so the key would be ignored; the study's own options set it (--help)\n");
 }
 
 // Longest processing time first: on one worker the tasks run in decreasing
