@@ -37,6 +37,26 @@ bool PairList::needs_rebuild(const State& s) const {
   return out != 0 || !(0.0 <= limit2);
 }
 
+namespace {
+
+// Sorts [b, e) by (y, index): most columns hold one to a few disks, for which
+// std::sort's set-up costs more than the sort (a rebuild sorts every column).
+void sort_column(PairList::Slot* b, PairList::Slot* e) {
+  const auto before = [](const PairList::Slot& p, const PairList::Slot& q) { return p.y < q.y || (p.y == q.y && p.i < q.i); };
+  if (e - b > 16) {
+    std::sort(b, e, before);
+    return;
+  }
+  for (PairList::Slot* k = b + 1; k < e; ++k) {
+    const PairList::Slot v = *k;
+    PairList::Slot* m = k;
+    for (; m > b && before(v, m[-1]); --m) *m = m[-1];
+    *m = v;
+  }
+}
+
+}  // namespace
+
 void PairList::build(const State& s) {
   const std::size_t n = s.size();
   if (n >= (1ULL << 32)) throw std::length_error("pair list: more than 2^32 disks");
@@ -45,66 +65,74 @@ void PairList::build(const State& s) {
 
   // 1. Column of each disk from its wrapped x; counting sort by column.
   column_start_.assign(C + 1, 0);
-  order_.resize(n);
-  std::vector<std::uint32_t>& order = order_;
-  auto column_of = [&](std::size_t i) {
+  column_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
     double xw = s.x[i] - L * std::floor(s.x[i] * inv_L);
     if (!(xw >= 0.0 && xw < L)) xw = 0.0;  // NaN (the run fails on it elsewhere) or rounding at L
-    int c = static_cast<int>(xw * C * inv_L);
-    return std::clamp(c, 0, C - 1);
-  };
-  for (std::size_t i = 0; i < n; ++i) ++column_start_[column_of(i) + 1];
+    const int c = std::clamp(static_cast<int>(xw * C * inv_L), 0, C - 1);
+    column_of_[i] = static_cast<std::uint32_t>(c);
+    ++column_start_[c + 1];
+  }
   for (int c = 0; c < C; ++c) column_start_[c + 1] += column_start_[c];
   fill_.assign(column_start_.begin(), column_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order[fill_[column_of(i)]++] = static_cast<std::uint32_t>(i);
+  slots_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) slots_[fill_[column_of_[i]]++] = {s.x[i], s.y[i], static_cast<std::uint32_t>(i)};
   // 2. Each column by height (index breaks ties, so the order is fixed).
-  for (int c = 0; c < C; ++c) {
-    std::sort(order.begin() + column_start_[c], order.begin() + column_start_[c + 1],
-              [&](std::uint32_t a, std::uint32_t b) { return s.y[a] < s.y[b] || (s.y[a] == s.y[b] && a < b); });
-  }
-  column_y_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) column_y_[k] = s.y[order[k]];
+  for (int c = 0; c < C; ++c) sort_column(slots_.data() + column_start_[c], slots_.data() + column_start_[c + 1]);
 
   // 3. Pairs within the cutoff: same column, then the next column (periodic).
+  // Each unordered pair is met once (C >= 3, or one column), as (lo, hi).
   pairs_.clear();
-  auto consider = [&](std::uint32_t a, std::uint32_t b) {
-    double dx = s.x[b] - s.x[a];
+  const Slot* slot = slots_.data();
+  auto consider = [&](const Slot& a, const Slot& b) {
+    double dx = b.x - a.x;
     dx -= L * std::nearbyint(dx * inv_L);
-    const double dy = s.y[b] - s.y[a];
-    if (dx * dx + dy * dy < rc2) {
-      const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
-      pairs_.push_back((lo << 32) | hi);
-    }
+    const double dy = b.y - a.y;
+    if (dx * dx + dy * dy < rc2) pairs_.push_back({std::min(a.i, b.i), std::max(a.i, b.i)});
   };
   for (int c = 0; c < C; ++c) {
     const std::uint32_t b0 = column_start_[c], b1 = column_start_[c + 1];
     const int cn = (c + 1) % C;
     const std::uint32_t n0 = column_start_[cn], n1 = column_start_[cn + 1];
+    std::uint32_t from = n0;  // the next column's first disk in reach, moving up with ya
     for (std::uint32_t ka = b0; ka < b1; ++ka) {
-      const double ya = column_y_[ka];
-      for (std::uint32_t kb = ka + 1; kb < b1 && column_y_[kb] - ya < cutoff_; ++kb) consider(order[ka], order[kb]);
+      const double ya = slot[ka].y;
+      for (std::uint32_t kb = ka + 1; kb < b1 && slot[kb].y - ya < cutoff_; ++kb) consider(slot[ka], slot[kb]);
       if (C == 1) continue;
-      std::uint32_t kb = static_cast<std::uint32_t>(
-          std::lower_bound(column_y_.begin() + n0, column_y_.begin() + n1, ya - cutoff_) - column_y_.begin());
-      for (; kb < n1 && column_y_[kb] < ya + cutoff_; ++kb) consider(order[ka], order[kb]);
+      // The first kb with y >= ya - cutoff (the lower bound of it); ya only grows along the column.
+      const double low = ya - cutoff_;
+      while (from < n1 && slot[from].y < low) ++from;
+      for (std::uint32_t kb = from; kb < n1 && slot[kb].y < ya + cutoff_; ++kb) consider(slot[ka], slot[kb]);
     }
   }
-  std::sort(pairs_.begin(), pairs_.end());
 
-  // 4. CSR rows; tell the stores which pairs survive (both lists sorted by j).
-  // The new list is built in the spare buffers and swapped in, so a warm
-  // rebuild allocates nothing.
+  // 4. CSR rows by a counting sort on i, each row then by j: the order of a
+  // sort of the (i, j) pairs. The new list is built in the spare buffers and
+  // swapped in, so a warm rebuild allocates nothing.
   std::vector<std::uint32_t>& row_start = spare_row_start_;
   std::vector<std::uint32_t>& neighbour = spare_neighbour_;
   std::vector<std::uint32_t>& owner = spare_owner_;
   row_start.assign(n + 1, 0);
   neighbour.resize(pairs_.size());
   owner.resize(pairs_.size());
-  for (std::uint64_t p : pairs_) ++row_start[(p >> 32) + 1];
+  for (const auto& p : pairs_) ++row_start[p.first + 1];
   for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
-  for (std::size_t e = 0; e < pairs_.size(); ++e) {
-    neighbour[e] = static_cast<std::uint32_t>(pairs_[e] & 0xffffffffULL);
-    owner[e] = static_cast<std::uint32_t>(pairs_[e] >> 32);
+  fill_.assign(row_start.begin(), row_start.end() - 1);
+  for (const auto& p : pairs_) neighbour[fill_[p.first]++] = p.second;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t* b = neighbour.data() + row_start[i];
+    std::uint32_t* e = neighbour.data() + row_start[i + 1];
+    if (e - b > 16) {
+      std::sort(b, e);
+    } else {
+      for (std::uint32_t* k = b + 1; k < e; ++k) {
+        const std::uint32_t v = *k;
+        std::uint32_t* m = k;
+        for (; m > b && v < m[-1]; --m) *m = m[-1];
+        *m = v;
+      }
+    }
+    std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
   }
 
   if (!stores_.empty()) {

@@ -15,6 +15,7 @@
 // rebuild, which old entry each new one continues, so pairs that stay in the
 // list keep their data.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "libsim/state/named_array.hpp"
@@ -73,6 +74,13 @@ class PairList {
   }
   void set_builds(std::int64_t b) { builds_ = b; }
 
+  // A disk as the build sorts it: its position beside its index, so the pair
+  // search reads one array.
+  struct Slot {
+    double x, y;
+    std::uint32_t i;
+  };
+
  private:
   double L_, skin_, cutoff_;
   int columns_;
@@ -82,10 +90,10 @@ class PairList {
   std::vector<std::int64_t> from_;  // scratch: what build() tells the stores
   std::vector<double> x_ref_, y_ref_;
   // Scratch kept between builds so a rebuild allocates nothing once warm.
-  std::vector<std::uint32_t> column_start_, order_, fill_;
+  std::vector<std::uint32_t> column_start_, column_of_, fill_;
   std::vector<std::uint32_t> spare_row_start_, spare_neighbour_, spare_owner_;
-  std::vector<double> column_y_;
-  std::vector<std::uint64_t> pairs_;
+  std::vector<Slot> slots_;  // the disks column by column, each column by height
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;  // (i, j), i < j, as found
 };
 
 }  // namespace granflow::sim

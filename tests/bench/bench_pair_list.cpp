@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "libsim/core/random.hpp"
+#include "libsim/forces/pair_term.hpp"
 #include "libsim/neighbor/pair_list.hpp"
 #include "libsim/run/run.hpp"
 #include "libsim/scene/scene.hpp"
@@ -35,6 +36,27 @@ void PairListBuild(benchmark::State& st) {
   st.counters["pairs_per_disk"] = static_cast<double>(list.neighbour().size()) / static_cast<double>(n);
 }
 BENCHMARK(PairListBuild)->ArgsProduct({{1000, 10000, 100000}, {0, 10}})->ArgNames({"n", "leap%"});
+
+// The rebuild the free-flight schedule makes in the fig4 scene (at t = 2, its
+// disks still falling onto the slope), with the pair term's history attached
+// so each rebuild also carries it over: the rebuild is about a third of the
+// whole scene's time with jumps (docs/performance.md).
+void PairListBuildFig4(benchmark::State& st) {
+  sim::Run run(sim::parse_scene_text("", "fig4", std::vector<std::string>{"scene.n_s=1000", "scene.n=1000", "numerics.free_flight=step"}));
+  run.advance(20000);
+  const sim::State s = run.state();
+  sim::PairHistory history;
+  sim::PairList list(run.scene().L(), 0.3);
+  list.attach(&history);
+  list.build(s);
+  for (auto _ : st) {
+    list.build(s);
+    benchmark::DoNotOptimize(list.neighbour().data());
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * s.size()));
+  st.counters["pairs_per_disk"] = static_cast<double>(list.neighbour().size()) / static_cast<double>(s.size());
+}
+BENCHMARK(PairListBuildFig4);
 
 // Whole steps of the paper's fig4 scene from its initial condition.
 void Fig4Steps(benchmark::State& st) {
