@@ -57,30 +57,77 @@ void sort_column(PairList::Slot* b, PairList::Slot* e) {
 
 }  // namespace
 
-void PairList::build(const State& s) {
-  const std::size_t n = s.size();
-  if (n >= (1ULL << 32)) throw std::length_error("pair list: more than 2^32 disks");
-  const int C = columns_;
-  const double L = L_, inv_L = 1.0 / L_, rc2 = cutoff_ * cutoff_;
+int PairList::column_of(double x) const {
+  const double L = L_, inv_L = 1.0 / L_;
+  double xw = x - L * std::floor(x * inv_L);
+  if (!(xw >= 0.0 && xw < L)) xw = 0.0;  // NaN (the run fails on it elsewhere) or rounding at L
+  return std::clamp(static_cast<int>(xw * columns_ * inv_L), 0, columns_ - 1);
+}
 
-  // 1. Column of each disk from its wrapped x; counting sort by column.
+void PairList::sort_into_columns(const std::vector<double>& x, const std::vector<double>& y) {
+  // Column of each disk from its wrapped x; counting sort by column, then
+  // each column by height (index breaks ties, so the order is fixed).
+  const std::size_t n = x.size();
+  const int C = columns_;
   column_start_.assign(C + 1, 0);
   column_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    double xw = s.x[i] - L * std::floor(s.x[i] * inv_L);
-    if (!(xw >= 0.0 && xw < L)) xw = 0.0;  // NaN (the run fails on it elsewhere) or rounding at L
-    const int c = std::clamp(static_cast<int>(xw * C * inv_L), 0, C - 1);
+    const int c = column_of(x[i]);
     column_of_[i] = static_cast<std::uint32_t>(c);
     ++column_start_[c + 1];
   }
   for (int c = 0; c < C; ++c) column_start_[c + 1] += column_start_[c];
   fill_.assign(column_start_.begin(), column_start_.end() - 1);
   slots_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) slots_[fill_[column_of_[i]]++] = {s.x[i], s.y[i], static_cast<std::uint32_t>(i)};
-  // 2. Each column by height (index breaks ties, so the order is fixed).
+  for (std::size_t i = 0; i < n; ++i) slots_[fill_[column_of_[i]]++] = {x[i], y[i], static_cast<std::uint32_t>(i)};
   for (int c = 0; c < C; ++c) sort_column(slots_.data() + column_start_[c], slots_.data() + column_start_[c + 1]);
+  // No reference moved since (builds_ is never negative).
+  moved_at_.assign(n, -1);
+  moved_stamp_.assign(static_cast<std::size_t>(C), -1);
+  moved_head_.resize(static_cast<std::size_t>(C));
+  moved_next_.resize(n);
+  moved_prev_.resize(n);
+  moved_column_.resize(n);
+}
 
-  // 3. Pairs within the cutoff: same column, then the next column (periodic).
+void PairList::index_refs() {
+  sort_into_columns(x_ref_, y_ref_);
+  refs_dirty_ = false;
+}
+
+void PairList::move_ref(std::size_t i, double x, double y) {
+  x_ref_[i] = x;
+  y_ref_[i] = y;
+  if (refs_dirty_ || columns_ < 3) return;  // for_each_ref_near indexes them afresh, or scans every disk
+  if (moved_at_[i] == builds_) {  // moved before: out of its list
+    const std::int32_t p = moved_prev_[i], q = moved_next_[i];
+    if (p >= 0) moved_next_[static_cast<std::size_t>(p)] = q;
+    else moved_head_[moved_column_[i]] = q;
+    if (q >= 0) moved_prev_[static_cast<std::size_t>(q)] = p;
+  }
+  moved_at_[i] = builds_;
+  const auto c = static_cast<std::uint32_t>(column_of(x));
+  if (moved_stamp_[c] != builds_) {
+    moved_stamp_[c] = builds_;
+    moved_head_[c] = -1;
+  }
+  moved_column_[i] = c;
+  moved_prev_[i] = -1;
+  moved_next_[i] = moved_head_[c];
+  if (moved_head_[c] >= 0) moved_prev_[static_cast<std::size_t>(moved_head_[c])] = static_cast<std::int32_t>(i);
+  moved_head_[c] = static_cast<std::int32_t>(i);
+}
+
+void PairList::build(const State& s) {
+  const std::size_t n = s.size();
+  if (n >= (1ULL << 32)) throw std::length_error("pair list: more than 2^32 disks");
+  const int C = columns_;
+  const double L = L_, inv_L = 1.0 / L_, rc2 = cutoff_ * cutoff_;
+
+  // 1. The disks by column, each column by height.
+  sort_into_columns(s.x, s.y);
+
+  // 2. Pairs within the cutoff: same column, then the next column (periodic).
   // Each unordered pair is met once (C >= 3, or one column), as (lo, hi).
   pairs_.clear();
   const Slot* slot = slots_.data();
@@ -106,7 +153,7 @@ void PairList::build(const State& s) {
     }
   }
 
-  // 4. CSR rows by a counting sort on i, each row then by j: the order of a
+  // 3. CSR rows by a counting sort on i, each row then by j: the order of a
   // sort of the (i, j) pairs. The new list is built in the spare buffers and
   // swapped in, so a warm rebuild allocates nothing.
   std::vector<std::uint32_t>& row_start = spare_row_start_;
@@ -154,6 +201,7 @@ void PairList::build(const State& s) {
   owner_.swap(owner);
   x_ref_.assign(s.x.begin(), s.x.end());
   y_ref_.assign(s.y.begin(), s.y.end());
+  refs_dirty_ = false;  // the columns just sorted are the references'
   ++builds_;
 }
 

@@ -59,13 +59,37 @@ class PairList {
   // so take a new reference (x, y) in [0, L) x R, without a rebuild, if every
   // disk whose reference lies within d + skin of it is listed with i: the
   // caller (the free-flight schedule) checks that.
-  void move_ref(std::size_t i, double x, double y) {
-    x_ref_[i] = x;
-    y_ref_[i] = y;
+  void move_ref(std::size_t i, double x, double y);
+  // Calls f(j) for every disk j whose reference could lie within the cutoff
+  // of x (in x alone, to the nearest image): those in x's column and its two
+  // neighbours (a column is at least a cutoff wide), or every disk where
+  // there is one column. The order is not fixed: callers ask whether any
+  // such j passes a test, never in what order. The schedule asks this for
+  // every reference it moves, thousands of times per unit of time in a
+  // clustered flow, where a scan of every disk took 5% of the run.
+  template <class F>
+  void for_each_ref_near(double x, F&& f) {
+    const std::size_t n = x_ref_.size();
+    if (columns_ < 3) {
+      for (std::uint32_t j = 0; j < n; ++j) f(j);
+      return;
+    }
+    if (refs_dirty_) index_refs();
+    const int c = column_of(x);
+    for (int d = -1; d <= 1; ++d) {
+      const auto cc = static_cast<std::size_t>((c + d + columns_) % columns_);
+      // The build's column, less the references moved since; then those moved into it.
+      for (std::uint32_t k = column_start_[cc]; k < column_start_[cc + 1]; ++k)
+        if (moved_at_[slots_[k].i] != builds_) f(slots_[k].i);
+      if (moved_stamp_[cc] == builds_)
+        for (std::int32_t j = moved_head_[cc]; j >= 0; j = moved_next_[static_cast<std::size_t>(j)])
+          f(static_cast<std::uint32_t>(j));
+    }
   }
 
   // Checkpoint support: the list and the positions of the last build.
   void collect_arrays(std::vector<NamedArray>& out, const std::string& prefix) {
+    refs_dirty_ = true;  // the references may be written through these
     out.push_back({prefix + "row_start", &row_start_});
     out.push_back({prefix + "neighbour", &neighbour_});
     out.push_back({prefix + "owner", &owner_});
@@ -89,6 +113,19 @@ class PairList {
   std::vector<PairStore*> stores_;
   std::vector<std::int64_t> from_;  // scratch: what build() tells the stores
   std::vector<double> x_ref_, y_ref_;
+  // The references by column (for_each_ref_near): those of the last build
+  // in its own columns (column_start_, slots_), and those moved since
+  // (moved_at_[i] == builds_) in a linked list per column (valid where
+  // moved_stamp_[c] == builds_), so neither a build nor a move pays more
+  // than its own disks. After a restore (refs_dirty_) the columns are made
+  // again from the references.
+  bool refs_dirty_ = true;
+  std::vector<std::int64_t> moved_at_, moved_stamp_;
+  std::vector<std::int32_t> moved_head_, moved_next_, moved_prev_;
+  std::vector<std::uint32_t> moved_column_;
+  int column_of(double x) const;  // of a position, folded into [0, L)
+  void sort_into_columns(const std::vector<double>& x, const std::vector<double>& y);
+  void index_refs();
   // Scratch kept between builds so a rebuild allocates nothing once warm.
   std::vector<std::uint32_t> column_start_, column_of_, fill_;
   std::vector<std::uint32_t> spare_row_start_, spare_neighbour_, spare_owner_;

@@ -7,6 +7,7 @@
 #include "libsim/core/random.hpp"
 #include "libsim/forces/pair_term.hpp"
 #include "libsim/neighbor/pair_list.hpp"
+#include "libsim/run/free_flight.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
 
@@ -58,6 +59,59 @@ TEST(PairList, MatchesBruteForceWithDisksFarAboveTheBase) {
   // Memory does not grow with height: the columns are fixed by L alone.
   EXPECT_EQ(list.columns(), static_cast<int>(std::floor(L / rc)));
   EXPECT_LE(list.neighbour().size(), 10 * s.size());
+}
+
+// The references near a point (what the schedule asks before it moves a
+// disk's reference instead of rebuilding) hold every disk whose reference
+// lies within the cutoff, to the nearest image, after the build, after
+// references have moved (some twice, some across x = 0 or L, some into a
+// crowded column) and after a checkpoint's arrays were written back.
+TEST(PairList, TheReferencesNearAPointHoldEveryReferenceWithinTheCutoff) {
+  const double L = 30.06, skin = 0.3, rc = 1.3;
+  sim::State s;
+  s.resize(300, false);
+  sim::Random rng(5);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.x[i] = i < 40 ? 7.0 + 0.5 * rng.uniform() : L * rng.uniform();  // a crowded column at x = 7
+    s.y[i] = 1 + 8 * rng.uniform();
+  }
+  sim::PairList list(L, skin);
+  list.build(s);
+  auto check = [&](const char* when) {
+    int within = 0;
+    for (int q = 0; q < 400; ++q) {
+      const double x = q < 40 ? 7.2 : q < 80 ? L * (1.0 - 1e-3 * rng.uniform()) : L * rng.uniform();
+      const double y = q == 0 ? 5.0 : 1 + 8 * rng.uniform();
+      std::set<std::uint32_t> seen;
+      list.for_each_ref_near(x, [&](std::uint32_t j) { EXPECT_TRUE(seen.insert(j).second) << when << ": " << j << " twice"; });
+      for (std::uint32_t j = 0; j < s.size(); ++j) {
+        const double dx = sim::FreeFlight::wrap_dx(x - list.x_ref()[j], L), dy = y - list.y_ref()[j];
+        if (dx * dx + dy * dy < rc * rc) {
+          ++within;
+          EXPECT_TRUE(seen.count(j)) << when << ": reference " << j << " within the cutoff of (" << x << ", " << y
+                                     << ") was not visited";
+        }
+      }
+    }
+    EXPECT_GT(within, 400) << when;  // the test looked at many
+  };
+  check("after the build");
+  for (int m = 0; m < 200; ++m) {
+    const auto i = static_cast<std::size_t>(rng.uniform() * static_cast<double>(s.size()));
+    double x = list.x_ref()[i] + 0.3 * (rng.uniform() - 0.5);
+    x -= L * std::floor(x / L);
+    const double y = m % 3 == 0 ? 7.0 : list.y_ref()[i];
+    list.move_ref(i, m % 5 == 0 ? 7.1 : x, y);
+  }
+  check("after moves");
+  std::vector<sim::NamedArray> arrays;
+  list.collect_arrays(arrays, "");
+  ASSERT_GT(std::abs(list.x_ref()[100] - 7.2), 2 * rc);  // disk 100 starts far from x = 7.2
+  for (auto& a : arrays) {  // as a restore writes them: disk 100's reference at (7.2, 5)
+    if (a.name == "x_ref") std::get<std::vector<double>*>(a.ref)->at(100) = 7.2;
+    if (a.name == "y_ref") std::get<std::vector<double>*>(a.ref)->at(100) = 5.0;
+  }
+  check("after a restore");
 }
 
 // The list is due a rebuild when, and only when, some disk has moved more than skin/2
