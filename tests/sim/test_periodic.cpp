@@ -61,6 +61,43 @@ TEST(PairList, MatchesBruteForceWithDisksFarAboveTheBase) {
   EXPECT_LE(list.neighbour().size(), 10 * s.size());
 }
 
+// A crowd: columns of more than 16 disks (sorted by std::sort, the others by
+// insertion) and rows of more than 16 neighbours (likewise), beside lone
+// disks, with ties in height broken by index.
+TEST(PairList, MatchesBruteForceInACrowd) {
+  const double L = 40.08, skin = 0.3, rc = 1.3;
+  sim::State s;
+  s.resize(500, false);
+  sim::Random rng(9);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const bool crowd = i % 2 == 0;
+    s.x[i] = crowd ? 10.0 + 2.0 * rng.uniform() : L * rng.uniform();
+    s.y[i] = i % 7 == 0 ? 2.0 : crowd ? 1.0 + 2.0 * rng.uniform() : 1.0 + 20.0 * rng.uniform();
+  }
+  sim::PairList list(L, skin);
+  list.build(s);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
+  std::size_t longest_row = 0;
+  for (std::uint32_t i = 0; i < s.size(); ++i) {
+    longest_row = std::max<std::size_t>(longest_row, list.row_start()[i + 1] - list.row_start()[i]);
+    for (std::uint32_t e = list.row_start()[i]; e < list.row_start()[i + 1]; ++e) {
+      const std::uint32_t j = list.neighbour()[e];
+      EXPECT_EQ(list.owner()[e], i);
+      if (e > list.row_start()[i]) EXPECT_LT(list.neighbour()[e - 1], j) << "row " << i << " out of order";
+      got.insert({i, j});
+    }
+  }
+  for (std::uint32_t i = 0; i < s.size(); ++i)
+    for (std::uint32_t j = i + 1; j < s.size(); ++j) {
+      double dx = s.x[j] - s.x[i];
+      dx -= L * std::nearbyint(dx / L);
+      if (dx * dx + (s.y[j] - s.y[i]) * (s.y[j] - s.y[i]) < rc * rc) want.insert({i, j});
+    }
+  EXPECT_GT(longest_row, 16u);  // the crowd is one
+  EXPECT_EQ(got.size(), list.neighbour().size());
+  EXPECT_EQ(got, want);
+}
+
 // The references near a point (what the schedule asks before it moves a
 // disk's reference instead of rebuilding) hold every disk whose reference
 // lies within the cutoff, to the nearest image, after the build, after
