@@ -30,32 +30,59 @@ TEST(Periodic, PairAcrossTheBoundaryFeelsTheSameForceAsInside) {
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(across[k], inside[k], 1e-9 * std::abs(inside[0])) << k;
 }
 
-TEST(PairList, MatchesBruteForceWithDisksFarAboveTheBase) {
-  const double L = 50.1, skin = 0.3, rc = 1.3;
-  sim::State s;
-  s.resize(400, false);
-  sim::Random rng(3);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    s.x[i] = L * rng.uniform();
-    // Most near the base, some leaping to 1e4, a few stacked far up together.
-    s.y[i] = i % 10 == 0 ? 1e4 + 3 * rng.uniform() : 1 + 6 * rng.uniform();
-  }
-  sim::PairList list(L, skin);
-  list.build(s);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
-  for (std::uint32_t i = 0; i < s.size(); ++i)
+namespace {
+
+using Pairs = std::set<std::pair<std::uint32_t, std::uint32_t>>;
+
+// The list's pairs, checking its layout on the way: each pair once, under
+// its smaller index, rows in increasing j, each entry's owner its row.
+Pairs listed_pairs(const sim::PairList& list) {
+  Pairs got;
+  for (std::uint32_t i = 0; i + 1 < list.row_start().size(); ++i)
     for (std::uint32_t e = list.row_start()[i]; e < list.row_start()[i + 1]; ++e) {
       const std::uint32_t j = list.neighbour()[e];
       EXPECT_LT(i, j);
+      EXPECT_EQ(list.owner()[e], i);
+      if (e > list.row_start()[i]) EXPECT_LT(list.neighbour()[e - 1], j) << "row " << i << " out of order";
       EXPECT_TRUE(got.insert({i, j}).second) << "pair listed twice";
     }
+  return got;
+}
+
+// Every pair closer than rc, to the nearest image in x.
+Pairs brute_force_pairs(const sim::State& s, double L, double rc) {
+  Pairs want;
   for (std::uint32_t i = 0; i < s.size(); ++i)
     for (std::uint32_t j = i + 1; j < s.size(); ++j) {
       double dx = s.x[j] - s.x[i];
       dx -= L * std::nearbyint(dx / L);
       if (dx * dx + (s.y[j] - s.y[i]) * (s.y[j] - s.y[i]) < rc * rc) want.insert({i, j});
     }
-  EXPECT_EQ(got, want);
+  return want;
+}
+
+// n disks placed by place(i, rng, x, y), from a random stream of this seed.
+template <class Place>
+sim::State disks(std::size_t n, std::uint64_t seed, Place place) {
+  sim::State s;
+  s.resize(n, false);
+  sim::Random rng(seed);
+  for (std::size_t i = 0; i < n; ++i) place(i, rng, s.x[i], s.y[i]);
+  return s;
+}
+
+}  // namespace
+
+TEST(PairList, MatchesBruteForceWithDisksFarAboveTheBase) {
+  const double L = 50.1, skin = 0.3, rc = 1.3;
+  const sim::State s = disks(400, 3, [&](std::size_t i, sim::Random& rng, double& x, double& y) {
+    x = L * rng.uniform();
+    // Most near the base, some leaping to 1e4, a few stacked far up together.
+    y = i % 10 == 0 ? 1e4 + 3 * rng.uniform() : 1 + 6 * rng.uniform();
+  });
+  sim::PairList list(L, skin);
+  list.build(s);
+  EXPECT_EQ(listed_pairs(list), brute_force_pairs(s, L, rc));
   // Memory does not grow with height: the columns are fixed by L alone.
   EXPECT_EQ(list.columns(), static_cast<int>(std::floor(L / rc)));
   EXPECT_LE(list.neighbour().size(), 10 * s.size());
@@ -66,36 +93,20 @@ TEST(PairList, MatchesBruteForceWithDisksFarAboveTheBase) {
 // disks, with ties in height broken by index.
 TEST(PairList, MatchesBruteForceInACrowd) {
   const double L = 40.08, skin = 0.3, rc = 1.3;
-  sim::State s;
-  s.resize(500, false);
-  sim::Random rng(9);
-  for (std::size_t i = 0; i < s.size(); ++i) {
+  const sim::State s = disks(500, 9, [&](std::size_t i, sim::Random& rng, double& x, double& y) {
     const bool crowd = i % 2 == 0;
-    s.x[i] = crowd ? 10.0 + 2.0 * rng.uniform() : L * rng.uniform();
-    s.y[i] = i % 7 == 0 ? 2.0 : crowd ? 1.0 + 2.0 * rng.uniform() : 1.0 + 20.0 * rng.uniform();
-  }
+    x = crowd ? 10.0 + 2.0 * rng.uniform() : L * rng.uniform();
+    y = i % 7 == 0 ? 2.0 : crowd ? 1.0 + 2.0 * rng.uniform() : 1.0 + 20.0 * rng.uniform();
+  });
   sim::PairList list(L, skin);
   list.build(s);
-  std::set<std::pair<std::uint32_t, std::uint32_t>> got, want;
   std::size_t longest_row = 0;
-  for (std::uint32_t i = 0; i < s.size(); ++i) {
+  for (std::size_t i = 0; i < s.size(); ++i)
     longest_row = std::max<std::size_t>(longest_row, list.row_start()[i + 1] - list.row_start()[i]);
-    for (std::uint32_t e = list.row_start()[i]; e < list.row_start()[i + 1]; ++e) {
-      const std::uint32_t j = list.neighbour()[e];
-      EXPECT_EQ(list.owner()[e], i);
-      if (e > list.row_start()[i]) EXPECT_LT(list.neighbour()[e - 1], j) << "row " << i << " out of order";
-      got.insert({i, j});
-    }
-  }
-  for (std::uint32_t i = 0; i < s.size(); ++i)
-    for (std::uint32_t j = i + 1; j < s.size(); ++j) {
-      double dx = s.x[j] - s.x[i];
-      dx -= L * std::nearbyint(dx / L);
-      if (dx * dx + (s.y[j] - s.y[i]) * (s.y[j] - s.y[i]) < rc * rc) want.insert({i, j});
-    }
+  const Pairs got = listed_pairs(list);
   EXPECT_GT(longest_row, 16u);  // the crowd is one
   EXPECT_EQ(got.size(), list.neighbour().size());
-  EXPECT_EQ(got, want);
+  EXPECT_EQ(got, brute_force_pairs(s, L, rc));
 }
 
 // The references near a point (what the schedule asks before it moves a
@@ -105,13 +116,11 @@ TEST(PairList, MatchesBruteForceInACrowd) {
 // crowded column) and after a checkpoint's arrays were written back.
 TEST(PairList, TheReferencesNearAPointHoldEveryReferenceWithinTheCutoff) {
   const double L = 30.06, skin = 0.3, rc = 1.3;
-  sim::State s;
-  s.resize(300, false);
-  sim::Random rng(5);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    s.x[i] = i < 40 ? 7.0 + 0.5 * rng.uniform() : L * rng.uniform();  // a crowded column at x = 7
-    s.y[i] = 1 + 8 * rng.uniform();
-  }
+  const sim::State s = disks(300, 5, [&](std::size_t i, sim::Random& r, double& x, double& y) {
+    x = i < 40 ? 7.0 + 0.5 * r.uniform() : L * r.uniform();  // a crowded column at x = 7
+    y = 1 + 8 * r.uniform();
+  });
+  sim::Random rng(6);  // the points asked about and the moves
   sim::PairList list(L, skin);
   list.build(s);
   auto check = [&](const char* when) {
@@ -143,10 +152,11 @@ TEST(PairList, TheReferencesNearAPointHoldEveryReferenceWithinTheCutoff) {
   check("after moves");
   std::vector<sim::NamedArray> arrays;
   list.collect_arrays(arrays, "");
-  ASSERT_GT(std::abs(list.x_ref()[100] - 7.2), 2 * rc);  // disk 100 starts far from x = 7.2
-  for (auto& a : arrays) {  // as a restore writes them: disk 100's reference at (7.2, 5)
-    if (a.name == "x_ref") std::get<std::vector<double>*>(a.ref)->at(100) = 7.2;
-    if (a.name == "y_ref") std::get<std::vector<double>*>(a.ref)->at(100) = 5.0;
+  std::size_t far = 0;  // a disk whose reference is far from x = 7.2
+  while (std::abs(sim::FreeFlight::wrap_dx(list.x_ref()[far] - 7.2, L)) <= 2 * rc) ++far;
+  for (auto& a : arrays) {  // as a restore writes them: its reference at (7.2, 5)
+    if (a.name == "x_ref") std::get<std::vector<double>*>(a.ref)->at(far) = 7.2;
+    if (a.name == "y_ref") std::get<std::vector<double>*>(a.ref)->at(far) = 5.0;
   }
   check("after a restore");
 }
