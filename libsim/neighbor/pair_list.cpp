@@ -98,7 +98,7 @@ void PairList::index_refs() {
 void PairList::move_ref(std::size_t i, double x, double y) {
   x_ref_[i] = x;
   y_ref_[i] = y;
-  if (refs_dirty_ || columns_ < 3) return;  // for_each_ref_near indexes them afresh, or scans every disk
+  if (refs_dirty_ || !indexes_refs()) return;  // for_each_ref_near indexes them afresh, or scans every disk
   if (moved_at_[i] == builds_) {  // moved before: out of its list
     const std::int32_t p = moved_prev_[i], q = moved_next_[i];
     if (p >= 0) moved_next_[static_cast<std::size_t>(p)] = q;

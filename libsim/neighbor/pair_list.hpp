@@ -60,6 +60,11 @@ class PairList {
   // disk whose reference lies within d + skin of it is listed with i: the
   // caller (the free-flight schedule) checks that.
   void move_ref(std::size_t i, double x, double y);
+  // Whether the references are kept by column (for_each_ref_near): not for
+  // a few disks, which a caller scans faster in one branch-free pass (fig2's
+  // 20 disks ran 4.5% slower with the columns), nor for one column.
+  static constexpr std::size_t kIndexFrom = 128;
+  bool indexes_refs() const { return columns_ >= 3 && x_ref_.size() >= kIndexFrom; }
   // Calls f(j) for every disk j whose reference could lie within the cutoff
   // of x (in x alone, to the nearest image): those in x's column and its two
   // neighbours (a column is at least a cutoff wide), or every disk where
@@ -70,7 +75,7 @@ class PairList {
   template <class F>
   void for_each_ref_near(double x, F&& f) {
     const std::size_t n = x_ref_.size();
-    if (columns_ < 3) {
+    if (!indexes_refs()) {
       for (std::uint32_t j = 0; j < n; ++j) f(j);
       return;
     }

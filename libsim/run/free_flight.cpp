@@ -322,18 +322,36 @@ bool FreeFlight::move_list_ref(std::size_t i, std::int64_t s) {
   const double yr = y - sy;
   if (!(xr >= 0.0 && xr < L) || !std::isfinite(yr)) return false;
   const double c2 = list_->cutoff() * list_->cutoff();
-  const double* X = list_->x_ref().data();
-  const double* Y = list_->y_ref().data();
+  const double *__restrict X = list_->x_ref().data(), *__restrict Y = list_->y_ref().data();
   // A reference within the cutoff that i is not listed with: a rebuild lists it.
   const auto* b = adj_.data() + adj_start_[i];
   const auto* e = adj_.data() + adj_start_[i + 1];
-  bool unlisted = false;
-  list_->for_each_ref_near(xr, [&](std::uint32_t j) {
-    if (unlisted || j == i) return;
+  auto unlisted = [&](std::uint32_t j) {
     const double dx = wrap_dx(xr - X[j], L), dy = yr - Y[j];
-    if (dx * dx + dy * dy < c2 && std::find(b, e, j) == e) unlisted = true;
-  });
-  if (unlisted) return false;
+    return j != i && dx * dx + dy * dy < c2 && std::find(b, e, j) == e;
+  };
+  if (list_->indexes_refs()) {  // many disks: only those in the columns near xr
+    bool found = false;
+    list_->for_each_ref_near(xr, [&](std::uint32_t j) { found = found || unlisted(j); });
+    if (found) return false;
+  } else {
+    // Few disks: first only how many references lie that near (a branch-free
+    // pass, it vectorises), mostly none but i's own.
+    const std::size_t n = state_->size();
+    std::size_t near = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const double dx = wrap_dx(xr - X[j], L), dy = yr - Y[j];
+      near += dx * dx + dy * dy < c2;
+    }
+    {  // i's own reference (it moved skin/2 at most) is among them
+      const double dx = wrap_dx(xr - X[i], L), dy = yr - Y[i];
+      near -= dx * dx + dy * dy < c2;
+    }
+    if (near > static_cast<std::size_t>(e - b)) return false;  // more than it has listed: one is not
+    if (near > 0)
+      for (std::uint32_t j = 0; j < n; ++j)
+        if (unlisted(j)) return false;
+  }
   list_->move_ref(i, xr, yr);
   ++counters_.list_moves;
   return true;
