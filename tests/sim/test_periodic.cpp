@@ -123,6 +123,7 @@ TEST(PairList, TheReferencesNearAPointHoldEveryReferenceWithinTheCutoff) {
   sim::Random rng(6);  // the points asked about and the moves
   sim::PairList list(L, skin);
   list.build(s);
+  ASSERT_TRUE(list.indexes_refs());  // enough disks for the columns (fewer are scanned whole)
   auto check = [&](const char* when) {
     int within = 0;
     for (int q = 0; q < 400; ++q) {
