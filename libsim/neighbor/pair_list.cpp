@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 namespace granflow::sim {
@@ -39,18 +40,19 @@ bool PairList::needs_rebuild(const State& s) const {
 
 namespace {
 
-// Sorts [b, e) by (y, index): most columns hold one to a few disks, for which
-// std::sort's set-up costs more than the sort (a rebuild sorts every column).
-void sort_column(PairList::Slot* b, PairList::Slot* e) {
-  const auto before = [](const PairList::Slot& p, const PairList::Slot& q) { return p.y < q.y || (p.y == q.y && p.i < q.i); };
+// Sorts [b, e) by less: insertion for up to 16 elements, std::sort past
+// that. Most columns and rows hold one to a few entries, for which std::sort's
+// set-up costs more than the sort, and a rebuild sorts every column and row.
+template <class T, class Less>
+void sort_short(T* b, T* e, Less less) {
   if (e - b > 16) {
-    std::sort(b, e, before);
+    std::sort(b, e, less);
     return;
   }
-  for (PairList::Slot* k = b + 1; k < e; ++k) {
-    const PairList::Slot v = *k;
-    PairList::Slot* m = k;
-    for (; m > b && before(v, m[-1]); --m) *m = m[-1];
+  for (T* k = b + 1; k < e; ++k) {
+    const T v = *k;
+    T* m = k;
+    for (; m > b && less(v, m[-1]); --m) *m = m[-1];
     *m = v;
   }
 }
@@ -80,14 +82,20 @@ void PairList::sort_into_columns(const std::vector<double>& x, const std::vector
   fill_.assign(column_start_.begin(), column_start_.end() - 1);
   slots_.resize(n);
   for (std::size_t i = 0; i < n; ++i) slots_[fill_[column_of_[i]]++] = {x[i], y[i], static_cast<std::uint32_t>(i)};
-  for (int c = 0; c < C; ++c) sort_column(slots_.data() + column_start_[c], slots_.data() + column_start_[c + 1]);
-  // No reference moved since (builds_ is never negative).
-  moved_at_.assign(n, -1);
-  moved_stamp_.assign(static_cast<std::size_t>(C), -1);
-  moved_head_.resize(static_cast<std::size_t>(C));
-  moved_next_.resize(n);
-  moved_prev_.resize(n);
-  moved_column_.resize(n);
+  const auto by_height = [](const Slot& p, const Slot& q) { return p.y < q.y || (p.y == q.y && p.i < q.i); };
+  for (int c = 0; c < C; ++c) sort_short(slots_.data() + column_start_[c], slots_.data() + column_start_[c + 1], by_height);
+  // No reference moved since: the moves' stamps are values of builds_, which
+  // the build about to count (or a restore's) has not reached, so they need
+  // clearing only where builds_ was set from outside (a restore makes the
+  // references dirty) or the disks are new.
+  if (refs_dirty_ || moved_at_.size() != n) {
+    moved_at_.assign(n, -1);
+    moved_stamp_.assign(static_cast<std::size_t>(C), -1);
+    moved_head_.resize(static_cast<std::size_t>(C));
+    moved_next_.resize(n);
+    moved_prev_.resize(n);
+    moved_column_.resize(n);
+  }
 }
 
 void PairList::index_refs() {
@@ -167,18 +175,7 @@ void PairList::build(const State& s) {
   fill_.assign(row_start.begin(), row_start.end() - 1);
   for (const auto& p : pairs_) neighbour[fill_[p.first]++] = p.second;
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t* b = neighbour.data() + row_start[i];
-    std::uint32_t* e = neighbour.data() + row_start[i + 1];
-    if (e - b > 16) {
-      std::sort(b, e);
-    } else {
-      for (std::uint32_t* k = b + 1; k < e; ++k) {
-        const std::uint32_t v = *k;
-        std::uint32_t* m = k;
-        for (; m > b && v < m[-1]; --m) *m = m[-1];
-        *m = v;
-      }
-    }
+    sort_short(neighbour.data() + row_start[i], neighbour.data() + row_start[i + 1], std::less<std::uint32_t>{});
     std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
   }
 

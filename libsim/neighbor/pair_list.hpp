@@ -101,7 +101,10 @@ class PairList {
     out.push_back({prefix + "x_ref", &x_ref_});
     out.push_back({prefix + "y_ref", &y_ref_});
   }
-  void set_builds(std::int64_t b) { builds_ = b; }
+  void set_builds(std::int64_t b) {
+    builds_ = b;
+    refs_dirty_ = true;  // the moves' stamps are counted in builds
+  }
 
   // A disk as the build sorts it: its position beside its index, so the pair
   // search reads one array.
