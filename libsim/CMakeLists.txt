@@ -3,6 +3,7 @@ configure_file(core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/libsim/core/v
 add_library(granflow_sim
   scene/scene.cpp
   scene/initial.cpp
+  neighbor/close_pairs.cpp
   neighbor/pair_list.cpp
   integrate/gear3.cpp
   integrate/gear6.cpp

@@ -8,6 +8,7 @@
 
 #include "libsim/contact/law.hpp"
 #include "libsim/forces/force_term.hpp"
+#include "libsim/neighbor/close_pairs.hpp"
 #include "libsim/neighbor/pair_list.hpp"
 
 namespace granflow::sim {
@@ -35,6 +36,11 @@ struct PairHistory final : PairStore {
   std::vector<std::int64_t> spare_last_;
 };
 struct NoPairHistory {};  // a law without history (frictionless) keeps nothing per pair
+
+// The skin of the pairs the all-disk pass reads (ClosePairs): a dense flow,
+// stepped whole, costs the same whatever numerics.skin (0.3 is where the
+// distance pass and the list's refreshes cost a dense flow least).
+inline constexpr double kCloseSkin = 0.3;
 
 template <class Law>
 class PairTerm final : public ForceTerm {
@@ -72,41 +78,15 @@ class PairTerm final : public ForceTerm {
   void set_counter(std::int64_t c) override { list_.set_builds(c); }
 
   void add(const State& s, Accel& a, [[maybe_unused]] std::int64_t step) override {
-    if (list_.needs_rebuild(s)) list_.build(s);
-    const double L = list_.L(), half = 0.5 * L;
-    const std::uint32_t* __restrict owner = list_.owner().data();
-    const std::uint32_t* __restrict nbr = list_.neighbour().data();
-    const std::size_t pairs = list_.neighbour().size();
-    const double* __restrict x = s.x.data();
-    const double* __restrict y = s.y.data();
-    // Pass 1, over every listed pair: squared distance only, branch-free; most
-    // listed pairs do not touch and cost only this. (GCC 12 keeps it scalar:
-    // -fopt-info-vec-missed.)
-    r2_.resize(pairs);
-    double* __restrict r2 = r2_.data();
-    for (std::size_t e = 0; e < pairs; ++e) {  // FLOPS: 5
-      double rx = x[nbr[e]] - x[owner[e]];
-      rx = rx > half ? rx - L : rx;  // minimum image in x
-      rx = rx < -half ? rx + L : rx;
-      const double ry = y[nbr[e]] - y[owner[e]];
-      r2[e] = rx * rx + ry * ry;
+    if (close_.narrower_than(list_)) {
+      close_.update(list_, s);
+      pass<true>(s, a, step, close_.owner().data(), close_.neighbour().data(), close_.entry().data(), close_.entry().size());
+    } else {
+      if (list_.needs_rebuild(s)) list_.build(s);
+      pass<false>(s, a, step, list_.owner().data(), list_.neighbour().data(), nullptr, list_.neighbour().size());
     }
-    // Pass 2: the touching pairs, in list order (so the sums have a fixed order).
-    double max_overlap = stats_.max_overlap;
-    std::int64_t contacts = 0;
-    for (std::size_t e = 0; e < pairs; ++e) {
-      if (r2[e] >= kDiameter * kDiameter) continue;
-      const std::uint32_t i = owner[e], j = nbr[e];
-      double rx = x[j] - x[i];
-      rx = rx > half ? rx - L : rx;
-      rx = rx < -half ? rx + L : rx;
-      const double ry = y[j] - y[i];
-      touch(s, a, step, e, i, j, rx, ry, r2[e], max_overlap);
-      ++contacts;
-    }
-    stats_.contacts += contacts;
-    stats_.max_overlap = max_overlap;
   }
+  const ClosePairs& close_pairs() const { return close_; }
 
   // Pairs with both disks active, row by row of the active disks (owner order,
   // then the row's increasing j: a fixed order). The list is brought up to date
@@ -141,6 +121,43 @@ class PairTerm final : public ForceTerm {
   }
 
  private:
+  // Every pair of (owner, nbr) that touches, in their order; entry[k] is the
+  // list entry of pair k (its history) for the close pairs, k itself for the list's.
+  template <bool kClose>
+  void pass(const State& s, Accel& a, std::int64_t step, const std::uint32_t* __restrict owner,
+            const std::uint32_t* __restrict nbr, const std::uint32_t* entry, std::size_t pairs) {
+    const double L = list_.L(), half = 0.5 * L;
+    const double* __restrict x = s.x.data();
+    const double* __restrict y = s.y.data();
+    // Pass 1, over every pair: squared distance only, branch-free; most pairs
+    // do not touch and cost only this. (GCC 12 keeps it scalar:
+    // -fopt-info-vec-missed.)
+    r2_.resize(pairs);
+    double* __restrict r2 = r2_.data();
+    for (std::size_t k = 0; k < pairs; ++k) {  // FLOPS: 5
+      double rx = x[nbr[k]] - x[owner[k]];
+      rx = rx > half ? rx - L : rx;  // minimum image in x
+      rx = rx < -half ? rx + L : rx;
+      const double ry = y[nbr[k]] - y[owner[k]];
+      r2[k] = rx * rx + ry * ry;
+    }
+    // Pass 2: the touching pairs, in order (so the sums have a fixed order).
+    double max_overlap = stats_.max_overlap;
+    std::int64_t contacts = 0;
+    for (std::size_t k = 0; k < pairs; ++k) {
+      if (r2[k] >= kDiameter * kDiameter) continue;
+      const std::uint32_t i = owner[k], j = nbr[k];
+      double rx = x[j] - x[i];
+      rx = rx > half ? rx - L : rx;
+      rx = rx < -half ? rx + L : rx;
+      const double ry = y[j] - y[i];
+      touch(s, a, step, kClose ? entry[k] : k, i, j, rx, ry, r2[k], max_overlap);
+      ++contacts;
+    }
+    stats_.contacts += contacts;
+    stats_.max_overlap = max_overlap;
+  }
+
   // One touching pair (entry e, i < j, r_ij = (rx, ry)): the law, its history, both disks' sums.
   void touch(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, [[maybe_unused]] std::size_t e,
              std::uint32_t i, std::uint32_t j, double rx, double ry, double r2, double& max_overlap) {
@@ -168,6 +185,8 @@ class PairTerm final : public ForceTerm {
   Law law_;
   [[no_unique_address]] std::conditional_t<Law::kHistory, PairHistory, NoPairHistory> history_;
   PairList list_;  // after history_: it holds a pointer to it
+  // The all-disk pass's pairs when the list's skin exceeds kCloseSkin.
+  ClosePairs close_{kCloseSkin};
   ContactStats stats_;
   std::vector<double> saved_u_;
   std::vector<std::int64_t> saved_last_;

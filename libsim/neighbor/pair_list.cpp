@@ -14,19 +14,15 @@ PairList::PairList(double L, double skin) : L_(L), skin_(skin), cutoff_(1.0 + sk
   if (columns_ < 3) columns_ = 1;
 }
 
-bool PairList::needs_rebuild(const State& s) const {
+bool PairList::moved_beyond(const State& s, double limit) const {
   if (x_ref_.size() != s.size()) return true;
-  const std::size_t n = s.size();
-  const double limit2 = 0.25 * skin_ * skin_;
-  const double L = L_, half = 0.5 * L_;
-  const double* __restrict x = s.x.data();
-  const double* __restrict y = s.y.data();
-  const double* __restrict xr = x_ref_.data();
-  const double* __restrict yr = y_ref_.data();
-  // Whether any disk moved more than skin/2: an OR of compares, which GCC 12
-  // vectorises (a running std::max, as before, stayed scalar). The same answer
-  // as the largest displacement against the limit, 0 included: a NaN
-  // displacement is passed over by both (the health check catches it).
+  return any_moved_beyond(s.x.data(), s.y.data(), x_ref_.data(), y_ref_.data(), s.size(), L_, limit);
+}
+
+[[gnu::noinline]] bool any_moved_beyond(const double* __restrict x, const double* __restrict y,
+                                        const double* __restrict xr, const double* __restrict yr, std::size_t n,
+                                        double L, double limit) {
+  const double limit2 = limit * limit, half = 0.5 * L;
   unsigned out = 0;
   for (std::size_t i = 0; i < n; ++i) {
     double dx = x[i] - xr[i];
@@ -106,6 +102,7 @@ void PairList::index_refs() {
 void PairList::move_ref(std::size_t i, double x, double y) {
   x_ref_[i] = x;
   y_ref_[i] = y;
+  ++version_;
   if (refs_dirty_ || !indexes_refs()) return;  // for_each_ref_near indexes them afresh, or scans every disk
   if (moved_at_[i] == builds_) {  // moved before: out of its list
     const std::int32_t p = moved_prev_[i], q = moved_next_[i];
@@ -200,6 +197,7 @@ void PairList::build(const State& s) {
   y_ref_.assign(s.y.begin(), s.y.end());
   refs_dirty_ = false;  // the columns just sorted are the references'
   ++builds_;
+  ++version_;
 }
 
 }  // namespace granflow::sim

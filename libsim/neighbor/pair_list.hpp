@@ -37,8 +37,17 @@ class PairList {
   // The store is told of every rebuild from now on (it must outlive the list's use).
   void attach(PairStore* store) { stores_.push_back(store); }
 
-  bool needs_rebuild(const State& s) const;
+  // Whether some disk is more than skin/2 from its reference (or the disks
+  // are not those of the last build): then an unlisted pair might touch.
+  bool needs_rebuild(const State& s) const { return moved_beyond(s, 0.5 * skin_); }
+  // Whether some disk is more than `limit` from its reference, or the disks
+  // are not those of the last build.
+  bool moved_beyond(const State& s, double limit) const;
   void build(const State& s);
+  // Counts every change of the pairs or the references (a build, a moved
+  // reference, arrays handed out for a restore): what is derived from them
+  // (ClosePairs) is stale when it differs.
+  std::uint64_t version() const { return version_; }
 
   std::size_t rows() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
   const std::vector<std::uint32_t>& row_start() const { return row_start_; }
@@ -95,6 +104,7 @@ class PairList {
   // Checkpoint support: the list and the positions of the last build.
   void collect_arrays(std::vector<NamedArray>& out, const std::string& prefix) {
     refs_dirty_ = true;  // the references may be written through these
+    ++version_;
     out.push_back({prefix + "row_start", &row_start_});
     out.push_back({prefix + "neighbour", &neighbour_});
     out.push_back({prefix + "owner", &owner_});
@@ -104,6 +114,7 @@ class PairList {
   void set_builds(std::int64_t b) {
     builds_ = b;
     refs_dirty_ = true;  // the moves' stamps are counted in builds
+    ++version_;
   }
 
   // A disk as the build sorts it: its position beside its index, so the pair
@@ -117,6 +128,7 @@ class PairList {
   double L_, skin_, cutoff_;
   int columns_;
   std::int64_t builds_ = 0;
+  std::uint64_t version_ = 0;
   std::vector<std::uint32_t> row_start_, neighbour_, owner_;
   std::vector<PairStore*> stores_;
   std::vector<std::int64_t> from_;  // scratch: what build() tells the stores
@@ -140,5 +152,14 @@ class PairList {
   std::vector<Slot> slots_;  // the disks column by column, each column by height
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;  // (i, j), i < j, as found
 };
+
+// Whether any of n disks at (x, y) is more than `limit` from its reference
+// (xr, yr), x periodic with period L (a displacement lies in (-L, L)): an OR
+// of compares, which GCC 12 vectorises in a function of restrict parameters
+// that is not inlined (a running std::max stayed scalar). The same answer as
+// the largest displacement against the limit, 0 included; a NaN displacement
+// is passed over (the health check catches it), a NaN limit is "moved".
+bool any_moved_beyond(const double* __restrict x, const double* __restrict y, const double* __restrict xr,
+                      const double* __restrict yr, std::size_t n, double L, double limit);
 
 }  // namespace granflow::sim

@@ -6,6 +6,7 @@
 
 #include "libsim/core/random.hpp"
 #include "libsim/forces/pair_term.hpp"
+#include "libsim/neighbor/close_pairs.hpp"
 #include "libsim/neighbor/pair_list.hpp"
 #include "libsim/run/free_flight.hpp"
 #include "libsim/run/run.hpp"
@@ -194,6 +195,81 @@ TEST(PairList, DueARebuildExactlyWhenADiskHasMovedMoreThanHalfTheSkin) {
       EXPECT_FALSE(list.needs_rebuild(s)) << "n " << n << ", every disk back where it was built";
     }
   }
+}
+
+// The close pairs of a list with a larger skin, as the all-disk pass uses
+// them (brought up to date every step): every touching pair is among them at
+// every step, in the list's order; each refresh holds exactly the pairs then
+// within d + 0.3; and the list is rebuilt when it might not hold until the
+// next refresh (some disks drift fast, so it is), never left stale.
+TEST(ClosePairs, HoldEveryTouchingPairInTheListsOrderWhileTheDisksWander) {
+  const double L = 40.08, close_skin = 0.3;
+  sim::State s = disks(300, 17, [&](std::size_t, sim::Random& rng, double& x, double& y) {
+    x = L * rng.uniform();
+    y = 0.5 + 6.0 * rng.uniform();
+  });
+  sim::Random rng(5);
+  std::vector<double> drift(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) drift[i] = i % 10 == 0 ? 0.01 * (rng.uniform() - 0.5) : 0.0;
+  for (const double skin : {1.0, 0.6}) {
+    sim::PairList list(L, skin);
+    sim::ClosePairs close(close_skin);
+    ASSERT_TRUE(close.narrower_than(list));
+    std::int64_t refreshes = 0, checked = 0;
+    for (int k = 0; k < 3000; ++k) {
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        s.x[i] += drift[i] + 0.004 * (rng.uniform() - 0.5);
+        s.x[i] -= L * std::floor(s.x[i] / L);
+        s.y[i] = std::max(0.5, s.y[i] + 0.004 * (rng.uniform() - 0.5));
+      }
+      if (close.update(list, s)) {
+        ++refreshes;
+        // Every disk within (skin - 0.3)/2 of its list reference: 0.15 more before the next refresh keeps the list.
+        ASSERT_FALSE(list.moved_beyond(s, 0.5 * (skin - close_skin))) << "step " << k << ", skin " << skin;
+      }
+      Pairs got;
+      for (std::size_t m = 0; m < close.entry().size(); ++m) {
+        const std::uint32_t e = close.entry()[m];
+        if (m > 0) ASSERT_LT(close.entry()[m - 1], e) << "out of the list's order";
+        ASSERT_EQ(close.owner()[m], list.owner()[e]);
+        ASSERT_EQ(close.neighbour()[m], list.neighbour()[e]);
+        got.insert({close.owner()[m], close.neighbour()[m]});
+      }
+      if (refreshes != checked) {  // just refreshed: exactly the pairs within d + 0.3
+        ASSERT_EQ(got, brute_force_pairs(s, L, 1.0 + close_skin)) << "step " << k << ", skin " << skin;
+        checked = refreshes;
+      }
+      for (const auto& p : brute_force_pairs(s, L, 1.0))
+        ASSERT_TRUE(got.count(p)) << "touching pair " << p.first << ", " << p.second << " missed at step " << k;
+    }
+    EXPECT_GT(refreshes, 20) << "skin " << skin;  // the disks moved past 0.15 many times
+    EXPECT_GT(list.builds(), 3) << "skin " << skin;  // and past the list's budget
+    // but at skin 1 not at every refresh (at 0.6 the budget, 0.15, is spent by the drifting disks at each)
+    if (skin == 1.0) EXPECT_LT(2 * list.builds(), refreshes);
+  }
+}
+
+// Stepped, the list's skin changes no bit: the all-disk pass adds the same
+// touching pairs in the same order, whichever pairs the list holds beyond them.
+TEST(ClosePairs, ASteppedDenseFlowIsTheSameBitsAtAnySkin) {
+  auto run_with = [](const std::string& skin) {
+    sim::Run run(test::scene({"scene.n=30", "scene.n_s=20", "scene.sin_theta=0.35", "numerics.free_flight=step",
+                              "numerics.skin=" + skin}));
+    run.advance(200000);  // t = 20: the disks settle into a dense layer, touching
+    return std::pair{run.state(), run.composition().pairs->stats().contacts};
+  };
+  const auto [a, contacts_a] = run_with("0.3");
+  for (const std::string skin : {"0.6", "1.5"}) {
+    const auto [b, contacts_b] = run_with(skin);
+    EXPECT_EQ(contacts_b, contacts_a) << "skin " << skin;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.x[i], b.x[i]) << "disk " << i << ", skin " << skin;
+      ASSERT_EQ(a.y[i], b.y[i]) << "disk " << i << ", skin " << skin;
+      ASSERT_EQ(a.vx[i], b.vx[i]) << "disk " << i << ", skin " << skin;
+      ASSERT_EQ(a.omega[i], b.omega[i]) << "disk " << i << ", skin " << skin;
+    }
+  }
+  EXPECT_GT(contacts_a, 100000);  // a dense flow: pairs touch all the time
 }
 
 TEST(Crossings, OneDiskThroughTheMiddleIsCountedOnceAtTheRightTime) {

@@ -1,0 +1,50 @@
+#pragma once
+// The pairs of a Verlet list that are close now: within d + skin_close of each
+// other, skin_close being smaller than the list's skin. The all-disk pair pass
+// reads these instead of every listed pair, so a list with a large skin (which
+// a dilute scene with jumps rebuilds less often) costs a dense flow, stepped
+// whole, no more distances per step than a list of skin_close would.
+//
+// The set holds while every disk stays within skin_close/2 of where it was at
+// the set's refresh and the list itself holds: a pair then closer than d was
+// listed and was closer than d + skin_close at the refresh. So the list must
+// hold until the next refresh too; the refresh rebuilds it if some disk is
+// already more than (skin - skin_close)/2 from its list reference (each then
+// moves at most skin_close/2 more before the next refresh).
+//
+// The entries keep the list's order (owner, then increasing neighbour), so a
+// pass over them adds the same forces in the same order as a pass over every
+// listed pair: the same bits, whatever the list's skin.
+#include <cstdint>
+#include <vector>
+
+#include "libsim/neighbor/pair_list.hpp"
+#include "libsim/state/state.hpp"
+
+namespace granflow::sim {
+
+class ClosePairs {
+ public:
+  explicit ClosePairs(double skin_close) : skin_(skin_close) {}
+  double skin() const { return skin_; }
+  // Whether the set can be smaller than the list at all.
+  bool narrower_than(const PairList& list) const { return skin_ < list.skin(); }
+  // Brings the set (and, where it might not hold until the next refresh, the
+  // list) up to date with the disks at s. Returns whether it refreshed.
+  bool update(PairList& list, const State& s);
+  // The close pairs: each one's list entry and its two disks (i < j).
+  const std::vector<std::uint32_t>& entry() const { return entry_; }
+  const std::vector<std::uint32_t>& owner() const { return owner_; }
+  const std::vector<std::uint32_t>& neighbour() const { return neighbour_; }
+  std::int64_t refreshes() const { return refreshes_; }
+
+ private:
+  double skin_;
+  bool made_ = false;
+  std::uint64_t list_version_ = 0;  // the list's version() at the refresh
+  std::int64_t refreshes_ = 0;
+  std::vector<double> x_ref_, y_ref_;  // the disks at the refresh
+  std::vector<std::uint32_t> entry_, owner_, neighbour_;
+};
+
+}  // namespace granflow::sim
