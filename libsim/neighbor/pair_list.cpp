@@ -34,6 +34,25 @@ bool PairList::moved_beyond(const State& s, double limit) const {
   return out != 0 || !(0.0 <= limit2);
 }
 
+[[gnu::noinline]] unsigned any_moved_beyond(const double* __restrict x, const double* __restrict y,
+                                            const double* __restrict xa, const double* __restrict ya, double limit_a,
+                                            const double* __restrict xb, const double* __restrict yb, double limit_b,
+                                            std::size_t n, double L) {
+  const double la2 = limit_a * limit_a, lb2 = limit_b * limit_b, half = 0.5 * L;
+  unsigned out_a = 0, out_b = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double dxa = x[i] - xa[i], dxb = x[i] - xb[i];
+    dxa = dxa > half ? dxa - L : dxa;
+    dxa = dxa < -half ? dxa + L : dxa;
+    dxb = dxb > half ? dxb - L : dxb;
+    dxb = dxb < -half ? dxb + L : dxb;
+    const double dya = y[i] - ya[i], dyb = y[i] - yb[i];
+    out_a |= dxa * dxa + dya * dya > la2;
+    out_b |= dxb * dxb + dyb * dyb > lb2;
+  }
+  return (out_a != 0 || !(0.0 <= la2) ? 1u : 0u) | (out_b != 0 || !(0.0 <= lb2) ? 2u : 0u);
+}
+
 namespace {
 
 // Sorts [b, e) by less: insertion for up to 16 elements, std::sort past

@@ -161,5 +161,10 @@ class PairList {
 // is passed over (the health check catches it), a NaN limit is "moved".
 bool any_moved_beyond(const double* __restrict x, const double* __restrict y, const double* __restrict xr,
                       const double* __restrict yr, std::size_t n, double L, double limit);
+// The same test against two sets of references in one pass: bit 0 set if a
+// disk is more than limit_a from (xa, ya), bit 1 if more than limit_b from (xb, yb).
+unsigned any_moved_beyond(const double* __restrict x, const double* __restrict y, const double* __restrict xa,
+                          const double* __restrict ya, double limit_a, const double* __restrict xb,
+                          const double* __restrict yb, double limit_b, std::size_t n, double L);
 
 }  // namespace granflow::sim

@@ -294,7 +294,9 @@ const Keyword kKeywords[] = {
     {"stop", "mean_E_above", "stop the run when mean E exceeds this (0: never)", GF_REAL(stop_mean_E_above)},
     {"stop", "mean_E_below", "stop the run when mean E falls below this (0: never)", GF_REAL(stop_mean_E_below)},
     {"stop", "below_after", "the mean_E_below test applies from this time on", GF_REAL(stop_below_after)},
-    {"numerics", "skin", "Verlet-list skin: pairs closer than d + skin are listed", GF_REAL(skin)},
+    {"numerics", "skin", "Verlet-list skin: pairs closer than d + skin are listed (default 1 where L >= 4, else 0.3)",
+     [](Scene& s, std::string_view v, const std::string& w) { s.skin_given = parse_real(v, w); },
+     [](const Scene& s) { return fmt(s.skin); }, GF_NO_DEFAULT},
     {"numerics", "free_flight", GF_CHOICE(free_flight, kFreeFlights)},
 };
 
@@ -406,6 +408,9 @@ Scene parse_recorded_scene(std::string_view text, std::string_view origin, std::
   // every disk was stepped then: its run goes on (or is extended) as it was made.
   Scene start;
   start.free_flight = FreeFlightMode::step;
+  // One that names no skin (granflow writes the key in every file it makes)
+  // predates the default rule of validate(): 0.3 was the default then.
+  start.skin_given = Scene::kSmallBoxSkin;
   return parse_scene_over(start, text, origin, overrides);
 }
 
@@ -444,6 +449,10 @@ void validate(Scene& s) {
   auto v = [](double x) { return fmt(x); };
   require(s.n_s >= 1, "scene.n_s", std::to_string(s.n_s), "must be at least 1");
   const double L = s.L();
+  s.skin = s.skin_given                                       ? *s.skin_given
+           : L >= 2.0 * (1.0 + Scene::kDefaultSkin) ? Scene::kDefaultSkin
+                                                             : Scene::kSmallBoxSkin;
+  require(s.skin > 0.0 && s.skin <= 10.0, "numerics.skin", v(s.skin), "must be in (0, 10]");
   require(L >= 2.0 * (1.0 + s.skin), "scene.n_s", std::to_string(s.n_s),
           "the periodic length L = " + v(L) + " must be at least 2 (d + skin) = " + v(2.0 * (1.0 + s.skin)));
   if (s.n_given && s.rho_given) {
@@ -480,7 +489,6 @@ void validate(Scene& s) {
   if (needs_k_t && s.effects.friction)
     require(c.k_t > 0.0, "model.k_t", v(c.k_t), "must be positive with tangential = " + std::string(to_string(s.tangential)));
   require(s.epsilon >= 0.0 && s.epsilon < 1.0, "model.epsilon", v(s.epsilon), "must be in [0, 1)");
-  require(s.skin > 0.0 && s.skin <= 10.0, "numerics.skin", v(s.skin), "must be in (0, 10]");
   require(s.energy_every > 0.0, "output.energy_every", v(s.energy_every), "must be positive");
   require(s.snapshot_every >= 0.0, "output.snapshot_every", v(s.snapshot_every), "must be >= 0");
   require(s.checkpoint_every >= 0.0, "output.checkpoint_every", v(s.checkpoint_every), "must be >= 0");

@@ -83,7 +83,14 @@ struct Scene {
   double stop_mean_E_below = 0.0;  // 0: off. Its "static" threshold
   double stop_below_after = 10.0;  // the "below" test starts here (every run starts at rest)
   // [numerics]
-  double skin = 0.3;
+  // The pair list's skin: as given, or by the default rule (validate()): 1
+  // where the box holds it (L >= 2 (d + 1)), else 0.3. A larger skin means
+  // fewer rebuilds of the list for a dilute flow with jumps; the all-disk
+  // pair pass reads only the pairs within d + 0.3 (ClosePairs), so a dense
+  // flow does not pay for it.
+  static constexpr double kDefaultSkin = 1.0, kSmallBoxSkin = 0.3;
+  std::optional<double> skin_given;
+  double skin = kDefaultSkin;  // resolved by validate()
   FreeFlightMode free_flight = FreeFlightMode::jump;
 
   // Derived.

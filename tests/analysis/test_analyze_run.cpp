@@ -285,7 +285,8 @@ TEST_F(AnalyzeRun, SummaryAgreesWithRunDataFieldByField) {
   ASSERT_TRUE(s.flow.available);
   const auto trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY);
   EXPECT_EQ(s.energy.before.trend.verdict, trend.verdict);
-  EXPECT_EQ(s.energy.before.trend.slope, trend.slope);
+  if (std::isnan(trend.slope)) EXPECT_TRUE(std::isnan(s.energy.before.trend.slope));  // too few blocks for both
+  else EXPECT_EQ(s.energy.before.trend.slope, trend.slope);
   const auto state_trend = granflow::analysis::window_trend(d.energy_time, d.mean_E, 250.0, INFINITY,
                                                             granflow::analysis::class_trend_options());
   EXPECT_EQ(s.flow.state, state_of(state_trend.verdict)) << s.flow.why;

@@ -250,7 +250,8 @@ TEST(FreeFlight, ACheckpointWithAPairLimitBeforeTheWakeIsRefused) {
 TEST(FreeFlight, AListDriftsWithTheFlowSoARowFlyingTogetherKeepsIt) {
   const std::vector<std::string> row{"scene.n=6", "scene.n_s=40", "initial.layout=list",
                                      "initial.x=3,4.5,6,7.5,9,10.5", "initial.y=60,60,60,60,60,60",
-                                     "initial.u=6,6,6,6,6,6", "initial.v=1,1,1,1,1,1", "scene.t_end=3"};
+                                     "initial.u=6,6,6,6,6,6", "initial.v=1,1,1,1,1,1", "scene.t_end=3",
+                                     "numerics.skin=0.3"};  // the figures below are of skin 0.3
   BothModes both(row);
   sim::Run &step = both.step, &jump = both.jump;
   for (std::size_t i = 0; i < 6; ++i) {
@@ -296,7 +297,8 @@ TEST(FreeFlight, AGuardSkipsOnlyChecksThatWouldWakeNothing) {
 // disk is near). The paths are the stepped ones.
 TEST(FreeFlight, ADiskAtTheListsReachInEmptySpaceMovesItsReferenceNotTheList) {
   const std::vector<std::string> apart{"scene.n=2", "scene.n_s=200", "initial.layout=list", "initial.x=90,110",
-                                       "initial.y=60,60", "initial.u=-6,6", "initial.v=1,1", "scene.t_end=3"};
+                                       "initial.y=60,60", "initial.u=-6,6", "initial.v=1,1", "scene.t_end=3",
+                                       "numerics.skin=0.3"};  // the reach every 0.15 / 6 of time
   BothModes both(apart);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_NEAR(both.jump.state().x[i], both.step.state().x[i], 1e-9);
@@ -312,7 +314,8 @@ TEST(FreeFlight, ADiskAtTheListsReachInEmptySpaceMovesItsReferenceNotTheList) {
 // d + skin apart (with every disk within skin/2 of its own, kept by the
 // schedule's list events, no unlisted pair can touch).
 TEST(FreeFlight, MovedReferencesKeepEveryUnlistedPairAtLeastTheCutoffApart) {
-  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
+  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10",
+                          "numerics.skin=0.3"}, "jump"));  // skin 0.3: list events come often
   run.advance(20000);
   const sim::PairList* list = run.composition().pair_list;
   ASSERT_NE(list, nullptr);
@@ -361,7 +364,8 @@ TEST(FreeFlight, AListRebuildRefillsTheWakeQueueRatherThanReArmingEachEvent) {
 // woken. A rebuild solves only the pairs new to the list, so this is also
 // the test that the limits it keeps still hold.
 TEST(FreeFlight, NoTwoFreeDisksCanTouchBeforeEitherWakes) {
-  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10"}, "jump"));
+  sim::Run run(with_mode({"scene.n=200", "scene.n_s=200", "scene.t_end=10",
+                          "numerics.skin=0.3"}, "jump"));  // skin 0.3: list events come often
   run.advance(20000);
   const auto& c = run.free_flight()->counters();
   const std::int64_t builds0 = c.list_builds;

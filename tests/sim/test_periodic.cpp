@@ -200,8 +200,8 @@ TEST(PairList, DueARebuildExactlyWhenADiskHasMovedMoreThanHalfTheSkin) {
 // The close pairs of a list with a larger skin, as the all-disk pass uses
 // them (brought up to date every step): every touching pair is among them at
 // every step, in the list's order; each refresh holds exactly the pairs then
-// within d + 0.3; and the list is rebuilt when it might not hold until the
-// next refresh (some disks drift fast, so it is), never left stale.
+// within d + 0.3; and the list is rebuilt by its own rule, at the steps it
+// would be without them (some disks drift fast, so it is).
 TEST(ClosePairs, HoldEveryTouchingPairInTheListsOrderWhileTheDisksWander) {
   const double L = 40.08, close_skin = 0.3;
   sim::State s = disks(300, 17, [&](std::size_t, sim::Random& rng, double& x, double& y) {
@@ -222,11 +222,11 @@ TEST(ClosePairs, HoldEveryTouchingPairInTheListsOrderWhileTheDisksWander) {
         s.x[i] -= L * std::floor(s.x[i] / L);
         s.y[i] = std::max(0.5, s.y[i] + 0.004 * (rng.uniform() - 0.5));
       }
-      if (close.update(list, s)) {
-        ++refreshes;
-        // Every disk within (skin - 0.3)/2 of its list reference: 0.15 more before the next refresh keeps the list.
-        ASSERT_FALSE(list.moved_beyond(s, 0.5 * (skin - close_skin))) << "step " << k << ", skin " << skin;
-      }
+      const bool due = list.needs_rebuild(s);
+      const std::int64_t builds = list.builds();
+      if (close.update(list, s)) ++refreshes;
+      // The list by its own rule alone: rebuilt when (and only when) a disk moved skin/2.
+      ASSERT_EQ(list.builds() - builds, due ? 1 : 0) << "step " << k << ", skin " << skin;
       Pairs got;
       for (std::size_t m = 0; m < close.entry().size(); ++m) {
         const std::uint32_t e = close.entry()[m];
@@ -243,9 +243,8 @@ TEST(ClosePairs, HoldEveryTouchingPairInTheListsOrderWhileTheDisksWander) {
         ASSERT_TRUE(got.count(p)) << "touching pair " << p.first << ", " << p.second << " missed at step " << k;
     }
     EXPECT_GT(refreshes, 20) << "skin " << skin;  // the disks moved past 0.15 many times
-    EXPECT_GT(list.builds(), 3) << "skin " << skin;  // and past the list's budget
-    // but at skin 1 not at every refresh (at 0.6 the budget, 0.15, is spent by the drifting disks at each)
-    if (skin == 1.0) EXPECT_LT(2 * list.builds(), refreshes);
+    EXPECT_GT(list.builds(), 3) << "skin " << skin;    // and past skin/2
+    EXPECT_LE(2 * list.builds(), refreshes) << "skin " << skin;  // a refresh per 0.15 moved, a build per skin/2
   }
 }
 

@@ -79,14 +79,14 @@ TEST(Scene, CoefficientDefaultsComeFromTheOneStruct) {
 
 // Every default is written once, in Scene: what `granflow keys` shows is the
 // default scene's own value read back by the key's get, but for the three
-// keys whose default is a rule (n and flux_x follow other keys; rho is what
-// validate() falls back on, not the n / L the disks then have).
+// keys whose default is a rule (n, flux_x and skin follow other keys; rho is
+// what validate() falls back on, not the n / L the disks then have).
 TEST(Scene, EveryShownDefaultIsTheDefaultScenesValue) {
   const sim::Scene s = sim::parse_scene_text("", "default");
   for (const sim::Keyword& k : sim::keywords()) {
     const std::string key = std::string(k.section) + "." + std::string(k.key);
     SCOPED_TRACE(key);
-    if (key == "scene.n" || key == "output.flux_x") EXPECT_EQ(sim::keyword_default(k), "");
+    if (key == "scene.n" || key == "output.flux_x" || key == "numerics.skin") EXPECT_EQ(sim::keyword_default(k), "");
     else if (key == "scene.rho") EXPECT_EQ(sim::keyword_default(k), sim::format_number(sim::Scene::kDefaultRho));
     else EXPECT_EQ(sim::keyword_default(k), k.get(s));
   }
@@ -193,6 +193,28 @@ TEST(Scene, FreeFlightJumpsByDefaultAndARecordedSceneWithoutTheKeySteps) {
   EXPECT_EQ(sim::scene_text(sim::parse_recorded_scene(sim::scene_text(now), "t")), sim::scene_text(now));
   // Everything else of a recorded text is read as parse_scene_text reads it.
   EXPECT_EQ(sim::parse_recorded_scene("[scene]\nn = 12\n", "t").n, 12);
+}
+
+// The skin's default is a rule: 1 where the box holds it (L >= 2 (d + 1)),
+// else 0.3; a given skin is taken as given; what granflow writes names the
+// skin it ran with; a recorded text that names none predates the rule (0.3).
+TEST(Scene, TheSkinIsOneWhereTheBoxHoldsItElseThePreviousDefault) {
+  auto skin = [](std::vector<std::string> sets) { return sim::parse_scene_text("", "t", sets).skin; };
+  EXPECT_EQ(skin({}), 1.0);                     // L = 20.04
+  EXPECT_EQ(skin({"scene.n_s=4", "scene.n=2"}), 1.0);  // L = 4.008
+  EXPECT_EQ(skin({"scene.n_s=3", "scene.n=2"}), 0.3);  // L = 3.006 < 4
+  EXPECT_EQ(skin({"scene.n_s=3", "scene.n=2", "numerics.skin=0.5"}), 0.5);
+  EXPECT_EQ(skin({"numerics.skin=0.3"}), 0.3);
+  const sim::Scene now = sim::parse_scene_text("", "t");
+  EXPECT_NE(sim::scene_text(now).find("\nskin = 1\n"), std::string::npos) << sim::scene_text(now);
+  EXPECT_EQ(sim::parse_recorded_scene(sim::scene_text(now), "t").skin, 1.0);
+  EXPECT_EQ(sim::parse_recorded_scene("[scene]\nn = 12\n", "t").skin, 0.3);
+  // The rule follows the box it is resolved for, each time.
+  sim::Scene small = now;
+  small.n_s = 3;
+  small.n_given = 2;
+  sim::validate(small);
+  EXPECT_EQ(small.skin, 0.3);
 }
 
 struct BadInput {

@@ -12,10 +12,11 @@ TEST(PhaseDiagramStudy, AcceleratedAtRho05UniformAtRho1) {
   o.sin_theta = {0.45};
   o.rho = {0.5, 1.0};
   o.trials = 3;
-  // rho = 0.5 passes mean E = 500 at t = 755, 1147 and 1455 for these seeds
-  // with jumps (893, 954 and 1025 stepped): when is chaos, not physics; at
-  // rho = 1 mean E sits near 8.
-  o.t_max = 2000.0;
+  // rho = 0.5 passes mean E = 500 at t = 848, 1113 and 2519 for these seeds
+  // with jumps (at skin 0.3, the default before 2026-12-23: 755, 1147 and
+  // 1455; stepped, at any skin: 893, 954 and 1025): when is chaos, not
+  // physics; at rho = 1 mean E sits near 8.
+  o.t_max = 4000.0;
   o.study = quiet_study(2);
   const PhaseDiagramResult r = run_phase_diagram(o);
   ASSERT_EQ(r.points.size(), 2u);
