@@ -64,7 +64,6 @@ bool ClosePairs::update(PairList& list, const State& s) {
   list_holds_ = std::sqrt(most2) + half_close <= half_skin - 1e-9 * (1.0 + half_skin + L);
   list_version_ = list.version();
   made_ = true;
-  ++refreshes_;
   return true;
 }
 

@@ -12,9 +12,9 @@
 // rebuilt at the same steps as without the set, and a rebuild refreshes the
 // set. Its test is skipped while it provably cannot fire: every disk is
 // within skin_close/2 of its place at the refresh, and was far enough from
-// its list reference then. What the set holds changes no
-// sum, and when it refreshes changes nothing else: a restored run refreshes
-// it at its first step, and nothing of it goes into a checkpoint.
+// its list reference then. What the set holds changes no sum, and when it
+// refreshes changes nothing else: a restored run refreshes it at its first
+// step, and nothing of it goes into a checkpoint.
 //
 // The entries keep the list's order (owner, then increasing neighbour), so a
 // pass over them adds the same forces in the same order as a pass over every
@@ -40,14 +40,12 @@ class ClosePairs {
   const std::vector<std::uint32_t>& entry() const { return entry_; }
   const std::vector<std::uint32_t>& owner() const { return owner_; }
   const std::vector<std::uint32_t>& neighbour() const { return neighbour_; }
-  std::int64_t refreshes() const { return refreshes_; }
 
  private:
   double skin_;
   bool made_ = false;
   bool list_holds_ = false;  // the list's own test cannot fire before the set's (update())
   std::uint64_t list_version_ = 0;  // the list's version() at the refresh
-  std::int64_t refreshes_ = 0;
   std::vector<double> x_ref_, y_ref_;  // the disks at the refresh
   std::vector<std::uint32_t> entry_, owner_, neighbour_;
 };
