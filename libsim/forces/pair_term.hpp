@@ -37,9 +37,10 @@ struct PairHistory final : PairStore {
 };
 struct NoPairHistory {};  // a law without history (frictionless) keeps nothing per pair
 
-// The skin of the pairs the all-disk pass reads (ClosePairs): a dense flow,
-// stepped whole, costs the same whatever numerics.skin (0.3 is where the
-// distance pass and the list's refreshes cost a dense flow least).
+// The skin of the pairs the all-disk pass reads (ClosePairs), so a dense
+// flow stepped whole costs the same whatever numerics.skin: 0.3, the list
+// skin the densest phase-diagram point was measured fastest with (against
+// 0.6 and 1); 0.2 and 0.45 here ran it within 2% of 0.3 (docs/performance.md).
 inline constexpr double kCloseSkin = 0.3;
 
 template <class Law>
@@ -86,7 +87,6 @@ class PairTerm final : public ForceTerm {
       pass<false>(s, a, step, list_.owner().data(), list_.neighbour().data(), nullptr, list_.neighbour().size());
     }
   }
-  const ClosePairs& close_pairs() const { return close_; }
 
   // Pairs with both disks active, row by row of the active disks (owner order,
   // then the row's increasing j: a fixed order). The list is brought up to date
