@@ -30,7 +30,6 @@ namespace granflow::sim {
 class ClosePairs {
  public:
   explicit ClosePairs(double skin_close) : skin_(skin_close) {}
-  double skin() const { return skin_; }
   // Whether the set can be smaller than the list at all.
   bool narrower_than(const PairList& list) const { return skin_ < list.skin(); }
   // Brings the list (by its own rule) and the set up to date with the disks

@@ -14,9 +14,9 @@ PairList::PairList(double L, double skin) : L_(L), skin_(skin), cutoff_(1.0 + sk
   if (columns_ < 3) columns_ = 1;
 }
 
-bool PairList::moved_beyond(const State& s, double limit) const {
+bool PairList::needs_rebuild(const State& s) const {
   if (x_ref_.size() != s.size()) return true;
-  return any_moved_beyond(s.x.data(), s.y.data(), x_ref_.data(), y_ref_.data(), s.size(), L_, limit);
+  return any_moved_beyond(s.x.data(), s.y.data(), x_ref_.data(), y_ref_.data(), s.size(), L_, 0.5 * skin_);
 }
 
 [[gnu::noinline]] bool any_moved_beyond(const double* __restrict x, const double* __restrict y,

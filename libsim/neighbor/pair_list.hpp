@@ -39,10 +39,7 @@ class PairList {
 
   // Whether some disk is more than skin/2 from its reference (or the disks
   // are not those of the last build): then an unlisted pair might touch.
-  bool needs_rebuild(const State& s) const { return moved_beyond(s, 0.5 * skin_); }
-  // Whether some disk is more than `limit` from its reference, or the disks
-  // are not those of the last build.
-  bool moved_beyond(const State& s, double limit) const;
+  bool needs_rebuild(const State& s) const;
   void build(const State& s);
   // Counts every change of the pairs or the references (a build, a moved
   // reference, arrays handed out for a restore): what is derived from them
