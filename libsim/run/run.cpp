@@ -375,7 +375,10 @@ RunEnd Run::run(std::span<RunSink* const> sinks, const std::function<void(double
 
 std::string Run::description() const {
   std::string d = "integrator=" + std::string(composition_.integrator->name()) + "; law " + composition_.law_name + "; terms:";
-  for (const auto& t : composition_.terms) d += " " + t->name();
+  for (const auto& t : composition_.terms) {  // appended piece by piece: GCC 12 warns (-Wrestrict, wrongly) on " " + string&&
+    d += ' ';
+    d += t->name();
+  }
   return d;
 }
 

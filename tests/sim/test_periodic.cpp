@@ -44,7 +44,9 @@ Pairs listed_pairs(const sim::PairList& list) {
       const std::uint32_t j = list.neighbour()[e];
       EXPECT_LT(i, j);
       EXPECT_EQ(list.owner()[e], i);
-      if (e > list.row_start()[i]) EXPECT_LT(list.neighbour()[e - 1], j) << "row " << i << " out of order";
+      if (e > list.row_start()[i]) {
+        EXPECT_LT(list.neighbour()[e - 1], j) << "row " << i << " out of order";
+      }
       EXPECT_TRUE(got.insert({i, j}).second) << "pair listed twice";
     }
   return got;
@@ -230,7 +232,9 @@ TEST(ClosePairs, HoldEveryTouchingPairInTheListsOrderWhileTheDisksWander) {
       Pairs got;
       for (std::size_t m = 0; m < close.entry().size(); ++m) {
         const std::uint32_t e = close.entry()[m];
-        if (m > 0) ASSERT_LT(close.entry()[m - 1], e) << "out of the list's order";
+        if (m > 0) {
+          ASSERT_LT(close.entry()[m - 1], e) << "out of the list's order";
+        }
         ASSERT_EQ(close.owner()[m], list.owner()[e]);
         ASSERT_EQ(close.neighbour()[m], list.neighbour()[e]);
         got.insert({close.owner()[m], close.neighbour()[m]});
