@@ -37,7 +37,7 @@ void require_ffmpeg() {
 void encode_mp4(const std::string& dir, double fps, const std::string& out) {
   const std::string log = dir + "/ffmpeg.log";
   // Even sizes: yuv420p halves the chroma planes; gnuplot's sizes may be odd.
-  const std::string cmd = "'" + ffmpeg_program() + "' -hide_banner -loglevel error -nostdin -y -framerate " +
+  const std::string cmd = std::string("'") + ffmpeg_program() + "' -hide_banner -loglevel error -nostdin -y -framerate " +
                           sim::format_number(fps) + " -i '" + dir +
                           "/frame%05d.png' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -c:v libx264 -pix_fmt yuv420p "
                           "-movflags +faststart -f mp4 '" + out + "' > '" + log + "' 2>&1";

@@ -694,7 +694,10 @@ std::string write_plots(const AccuracyReport& r, const std::string& dir) {
     for (const Point& p : r.points) {
       if (p.integrator != name || !p.stable) continue;
       d += text(p.dt) + " " + text(p.wall_per_time);
-      for (int m = 0; m < kMeasureCount; ++m) d += " " + (std::isnan(p.error[m]) || p.error[m] <= 0 ? "NaN" : text(p.error[m]));
+      for (int m = 0; m < kMeasureCount; ++m) {  // ' ' then the value: GCC 12 warns (-Wrestrict, wrongly) on " " + a temporary
+        d += ' ';
+        d += std::isnan(p.error[m]) || p.error[m] <= 0 ? "NaN" : text(p.error[m]);
+      }
       d += " " + text(p.noise_mean_E) + " " + text(p.cpu_per_time) + "\n";
     }
     d += "\n\n";

@@ -154,8 +154,12 @@ Comparison compare_interval(const Reference& ref, const std::string& id, double 
   else if (upper < low || lower > high) c.verdict = Verdict::disagree;
   else {
     c.verdict = Verdict::inconclusive;
-    c.note = "the interval straddles the paper's bound" + std::string(lower < low ? " " + number_text(low) : "") +
-             (upper > high ? " " + number_text(high) : "") + (c.note.empty() ? "" : "; " + c.note);
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, wrongly) on "literal" + a temporary string.
+    std::string note = "the interval straddles the paper's bound";
+    if (lower < low) note.append(" ").append(number_text(low));
+    if (upper > high) note.append(" ").append(number_text(high));
+    if (!c.note.empty()) note.append("; ").append(c.note);
+    c.note = note;
   }
   return c;
 }

@@ -170,8 +170,8 @@ CrossingSpectrum crossing_spectrum(const CrossingEvents& ev, double t0, double t
     }
   }
   const double m = static_cast<double>(r.band_last + 1 - r.band_first);
-  auto global_p = [&](double x) {
-    const double p1 = ratio_to_order_statistic_p(x, 2 * h, h);
+  auto global_p = [&](double ratio_value) {
+    const double p1 = ratio_to_order_statistic_p(ratio_value, 2 * h, h);
     return -std::expm1(m * std::log1p(-std::min(p1, 1.0 - 1e-300)));
   };
   r.peak = r.strongest;
@@ -180,13 +180,13 @@ CrossingSpectrum crossing_spectrum(const CrossingEvents& ev, double t0, double t
     for (std::size_t j = o.max_subharmonic; j >= 2; --j) {
       const auto c = static_cast<std::size_t>(std::llround(static_cast<double>(r.strongest) / static_cast<double>(j)));
       std::size_t at = 0;
-      double x = -1.0;
+      double near_most = -1.0;  // the largest ratio at the fundamental's bin or beside it
       for (std::size_t i = c > 0 ? c - 1 : 0; i <= c + 1; ++i)
-        if (i >= r.band_first && i <= r.band_last && ratio[i] > x) {
-          x = ratio[i];
+        if (i >= r.band_first && i <= r.band_last && ratio[i] > near_most) {
+          near_most = ratio[i];
           at = i;
         }
-      if (x > 0.0 && global_p(x) <= o.alpha) {
+      if (near_most > 0.0 && global_p(near_most) <= o.alpha) {
         r.peak = at;
         r.subharmonic = j;
         break;

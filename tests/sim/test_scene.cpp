@@ -125,7 +125,8 @@ TEST(Scene, EveryChoiceValueReadsInAndBack) {
       if (key == "initial.layout" && name == "list") sets.insert(sets.end(), {"scene.n=1", "initial.x=1", "initial.y=2"});
       const sim::Scene s = sim::parse_scene_text("", "t", sets);
       EXPECT_EQ(k.get(s), name);
-      EXPECT_NE(sim::scene_text(s).find("\n" + std::string(k.key) + " = " + name + "\n"), std::string::npos);
+      const std::string line = std::string("\n").append(k.key).append(" = ").append(name).append("\n");
+      EXPECT_NE(sim::scene_text(s).find(line), std::string::npos);
       EXPECT_NE(sim::keyword_doc(k).find(name + " (" + std::string(values[i].help) + ")"), std::string::npos);
     }
     EXPECT_EQ(error_of("", {key + "=sticky"}), key + " = 'sticky': must be " + all);
