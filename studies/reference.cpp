@@ -159,7 +159,7 @@ Comparison compare_interval(const Reference& ref, const std::string& id, double 
     if (lower < low) note.append(" ").append(number_text(low));
     if (upper > high) note.append(" ").append(number_text(high));
     if (!c.note.empty()) note.append("; ").append(c.note);
-    c.note = note;
+    c.note = std::move(note);
   }
   return c;
 }

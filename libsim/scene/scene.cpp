@@ -449,12 +449,14 @@ void validate(Scene& s) {
   auto v = [](double x) { return fmt(x); };
   require(s.n_s >= 1, "scene.n_s", std::to_string(s.n_s), "must be at least 1");
   const double L = s.L();
-  s.skin = s.skin_given                                       ? *s.skin_given
-           : L >= 2.0 * (1.0 + Scene::kDefaultSkin) ? Scene::kDefaultSkin
-                                                             : Scene::kSmallBoxSkin;
+  // The pair list needs the box to hold twice its cutoff, d + skin.
+  const auto least_L = [](double skin) { return 2.0 * (1.0 + skin); };
+  s.skin = s.skin_given                         ? *s.skin_given
+           : L >= least_L(Scene::kDefaultSkin) ? Scene::kDefaultSkin
+                                               : Scene::kSmallBoxSkin;
   require(s.skin > 0.0 && s.skin <= 10.0, "numerics.skin", v(s.skin), "must be in (0, 10]");
-  require(L >= 2.0 * (1.0 + s.skin), "scene.n_s", std::to_string(s.n_s),
-          "the periodic length L = " + v(L) + " must be at least 2 (d + skin) = " + v(2.0 * (1.0 + s.skin)));
+  require(L >= least_L(s.skin), "scene.n_s", std::to_string(s.n_s),
+          "the periodic length L = " + v(L) + " must be at least 2 (d + skin) = " + v(least_L(s.skin)));
   if (s.n_given && s.rho_given) {
     const std::int64_t from_rho = std::llround(*s.rho_given * L);
     require(from_rho == *s.n_given, "scene.n", std::to_string(*s.n_given),
