@@ -75,6 +75,13 @@ void FreeFlight::frame_shift(std::int64_t s, double& sx, double& sy) const {
   ey = y - list_->y_ref()[i] - sy;
 }
 
+// Inlined where it is asked every step for every active disk (after_step):
+// most of them touched something, and the call cost more than the test.
+[[gnu::always_inline]] inline bool FreeFlight::can_try(std::size_t i, std::int64_t s) const {
+  if (touched_[i] || free_[i] || !is_active_[i] || s < retry_[i]) return false;  // the cheap tests first
+  return integrator_->in_free_flight(i, setup_.g, setup_.dt);
+}
+
 void FreeFlight::restore() {
   const std::size_t n = state_->size();
   if (retry_.size() != n) retry_.assign(n, 0);
@@ -491,10 +498,6 @@ void FreeFlight::set_wake(std::size_t i, std::int64_t w, WakeCause why) {
   if (!defer_queue_) queue_event(w, i);
 }
 
-bool FreeFlight::can_try(std::size_t i, std::int64_t s) const {
-  if (touched_[i] || free_[i] || !is_active_[i] || s < retry_[i]) return false;  // the cheap tests first
-  return integrator_->in_free_flight(i, setup_.g, setup_.dt);
-}
 
 void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   bool blocked = false;

@@ -63,7 +63,23 @@ static_assert(std::size(kWakeCauseNames) == static_cast<std::size_t>(WakeCause::
 
 struct FlightCounters {
   std::int64_t active_disk_steps = 0;   // disk-steps integrated by stepping
-  std::int64_t contact_disk_steps = 0;  // of those, disk-steps in contact
+  std::int64_t contact_disk_steps = 0;  // of those, disk-steps in contact (outside dense windows)
+  // Inside a dense window nothing reads which disk touched something (no try
+  // is looked at), and marking them cost 7% of a dense flow's time: contact
+  // is read there only on every Run::kWindowContactEvery-th step.
+  std::int64_t window_disk_steps = 0;          // of active_disk_steps, inside dense windows
+  std::int64_t window_sampled_disk_steps = 0;  // of those, on the steps contact was read
+  std::int64_t window_sampled_contact_disk_steps = 0;
+  // Disk-steps in contact since `before` (a copy taken earlier): counted
+  // outside dense windows, estimated inside them from the steps sampled.
+  double contact_disk_steps_since(const FlightCounters& before) const {
+    const auto sampled = static_cast<double>(window_sampled_disk_steps - before.window_sampled_disk_steps);
+    const double window =
+        sampled > 0 ? static_cast<double>(window_disk_steps - before.window_disk_steps) *
+                          static_cast<double>(window_sampled_contact_disk_steps - before.window_sampled_contact_disk_steps) / sampled
+                    : 0.0;
+    return static_cast<double>(contact_disk_steps - before.contact_disk_steps) + window;
+  }
   std::int64_t frees = 0, wakes = 0;    // transitions
   std::int64_t clock_jumps = 0;         // jumps of the clock with no disk active
   std::int64_t active_steps = 0;        // steps taken with at least one disk stepped
@@ -106,6 +122,8 @@ class FreeFlight {
   std::span<const std::uint32_t> active() const { return active_; }
   const Setup& setup() const { return setup_; }
   std::size_t free_count() const { return n_free_; }
+  // Inside a dense window at step s: every disk active, no try looked at.
+  bool in_dense_window(std::int64_t s) const { return s < tries_from_ && n_free_ == 0; }
   const std::uint8_t* is_active() const { return is_active_.data(); }
   std::uint8_t* touched() { return touched_.data(); }
   bool is_free(std::size_t i) const { return free_[i] != 0; }

@@ -187,6 +187,22 @@ void Run::step_all() {
       if ((x_prev[i] < x_f) != (x[i] < x_f)) crossings_.check_move(i, x_prev[i], x[i], next, dt);
 }
 
+std::int64_t Run::mark_touched() {
+  // Contact read off the accelerations: a disk whose forces are not gravity's
+  // alone was touched.
+  std::uint8_t* touched = flight_.touched();
+  const auto& g = flight_.setup().g;
+  std::int64_t in_contact = 0;
+  const double *ax = accel_.ax.data(), *ay = accel_.ay.data();
+  const double g0 = g[0], g1 = g[1];
+  for (std::size_t i = 0, n = state_.size(); i < n; ++i) {  // no branch: the loop vectorises
+    const std::uint8_t t = static_cast<std::uint8_t>((ax[i] != g0) | (ay[i] != g1));
+    touched[i] = t;
+    in_contact += t;
+  }
+  return in_contact;
+}
+
 void Run::step_active(std::int64_t limit) {
   view_step_ = -1;
   const auto active = flight_.active();
@@ -199,26 +215,30 @@ void Run::step_active(std::int64_t limit) {
     return;
   }
   if (flight_.free_count() == 0) {
-    // Every disk active (a dense pile, the start of a run): the all-disk step,
-    // whose loops vectorise, and contact read off the accelerations (a disk
-    // whose forces are not gravity's alone was touched).
+    // Every disk active (a dense pile, a dense window, the start of a run):
+    // the all-disk step, whose loops vectorise.
     step_all();
-    std::uint8_t* touched = flight_.touched();
-    const auto& g = flight_.setup().g;
-    std::int64_t in_contact = 0;
-    const double *ax = accel_.ax.data(), *ay = accel_.ay.data();
-    const double g0 = g[0], g1 = g[1];
-    for (std::size_t i = 0, n = state_.size(); i < n; ++i) {  // no branch: the loop vectorises
-      const std::uint8_t t = static_cast<std::uint8_t>((ax[i] != g0) | (ay[i] != g1));
-      touched[i] = t;
-      in_contact += t;
-    }
     auto& c = flight_.counters();
     ++c.active_steps;
-    c.active_disk_steps += static_cast<std::int64_t>(state_.size());
+    const auto n = static_cast<std::int64_t>(state_.size());
+    c.active_disk_steps += n;
+    if (flight_.in_dense_window(state_.step)) {
+      // No try is looked at before the window's end, so nothing reads which
+      // disks touched something: marking them (a wait on the sums just
+      // stored) cost 7% of a dense flow. The bench's contact share reads them
+      // on a sample of the window's steps.
+      c.window_disk_steps += n;
+      if (state_.step % window_contact_every_ == 0) {
+        c.window_sampled_disk_steps += n;
+        c.window_sampled_contact_disk_steps += mark_touched();
+      }
+      flight_.after_step(state_.step);
+      return;
+    }
+    const std::int64_t in_contact = mark_touched();
     c.contact_disk_steps += in_contact;
     // Every disk touching something (a dense pile): nothing to free, nothing free to wake.
-    if (in_contact == static_cast<std::int64_t>(state_.size())) flight_.follow_list();
+    if (in_contact == n) flight_.follow_list();
     else flight_.after_step(state_.step);
     return;
   }

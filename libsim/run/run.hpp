@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "libsim/core/errors.hpp"
 #include "libsim/observe/crossings.hpp"
 #include "libsim/observe/energy.hpp"
 #include "libsim/run/compose.hpp"
@@ -82,6 +83,14 @@ class Run {
   // Largest overlap d - |r_ij| seen so far, over base and pair contacts.
   double max_overlap() const;
   std::string description() const;
+  // Inside a dense window contact is read on every k-th step only (the bench's
+  // contact share is an estimate there). k = 1 reads it every step: for tests,
+  // which compare the estimate with the count; the state's bits do not depend on k.
+  static constexpr std::int64_t kWindowContactEvery = 16;
+  void set_window_contact_every(std::int64_t k) {
+    if (k < 1) throw InputError("window contact sampling: every " + std::to_string(k) + " steps is not a positive count");
+    window_contact_every_ = k;
+  }
 
   // Checkpoints: every array the run carries from step to step (state,
   // integrator, contact histories, observers), by name. Restoring them all,
@@ -98,6 +107,8 @@ class Run {
   void step_to(std::int64_t limit);
   void step_all();
   void step_active(std::int64_t limit);
+  // Marks the disks whose forces are not gravity's alone (after an all-disk step); how many.
+  std::int64_t mark_touched();
   void start_integrator();
   std::vector<Channel> channels();
   void check_health();
@@ -110,6 +121,7 @@ class Run {
   CrossingLog crossings_;
   std::vector<double> x_prev_;
   bool jump_ = false;
+  std::int64_t window_contact_every_ = kWindowContactEvery;
   FreeFlight flight_;
   mutable State view_;
   mutable std::int64_t view_step_ = -1;

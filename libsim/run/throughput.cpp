@@ -64,7 +64,7 @@ void add_shares(const Run& run, const FlightCounters& before, std::int64_t steps
   const FlightCounters& now = f->counters();
   const double all = static_cast<double>(out.n) * static_cast<double>(steps_timed);
   out.stepped_share = static_cast<double>(now.active_disk_steps - before.active_disk_steps) / all;
-  out.contact_share = static_cast<double>(now.contact_disk_steps - before.contact_disk_steps) / all;
+  out.contact_share = now.contact_disk_steps_since(before) / all;
   const auto active_steps = static_cast<double>(now.active_steps - before.active_steps);
   out.active_step_share = active_steps / static_cast<double>(steps_timed);
   out.disks_per_active_step =

@@ -430,6 +430,35 @@ TEST(FreeFlight, ACheckpointInsideADenseWindowGivesTheSameBits) {
   std::filesystem::remove_all(dir);
 }
 
+// Inside a dense window nothing reads which disks touched something, so they
+// are marked only on a sample of its steps: the state cannot depend on the
+// sampling, and the bench's contact share estimated from the sample is the
+// one counted on every step.
+TEST(FreeFlight, InsideADenseWindowContactIsSampledWithoutChangingTheRun) {
+  const std::vector<std::string> dense{"scene.n=25", "scene.sin_theta=0.35", "scene.t_end=100"};
+  sim::Run sampled(with_mode(dense, "jump")), every(with_mode(dense, "jump"));
+  every.set_window_contact_every(1);
+  sampled.run(nullptr, {});
+  every.run(nullptr, {});
+  EXPECT_TRUE(same_bits(sampled.state(), every.state()));
+  const sim::FlightCounters &a = sampled.free_flight()->counters(), &b = every.free_flight()->counters(), none{};
+  EXPECT_GT(a.window_disk_steps, a.active_disk_steps / 2);  // the windows are most of this flow
+  EXPECT_EQ(a.window_disk_steps, b.window_disk_steps);
+  EXPECT_EQ(b.window_sampled_disk_steps, b.window_disk_steps);  // k = 1: every step counted
+  EXPECT_NEAR(static_cast<double>(a.window_sampled_disk_steps * sim::Run::kWindowContactEvery) /
+                  static_cast<double>(a.window_disk_steps), 1.0, 0.02);  // one step in k
+  const double counted = b.contact_disk_steps_since(none), estimated = a.contact_disk_steps_since(none);
+  EXPECT_GT(counted, 0.2 * static_cast<double>(b.active_disk_steps));
+  EXPECT_NEAR(estimated / counted, 1.0, 0.02);
+  EXPECT_LE(estimated, static_cast<double>(a.active_disk_steps));
+  try {
+    every.set_window_contact_every(0);
+    ADD_FAILURE() << "k = 0 accepted";
+  } catch (const sim::InputError& e) {
+    EXPECT_STREQ(e.what(), "window contact sampling: every 0 steps is not a positive count");
+  }
+}
+
 namespace {
 
 // The first time the parabola from (x, y, vx, vy) comes within d of a glued
