@@ -505,7 +505,8 @@ void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   ++counters_.tries;
   if (blocked || w - s < kMinHorizon) {
     ++(blocked ? counters_.tries_blocked : counters_.tries_short);
-    retry_[i] = s + kRetryAfter;
+    const std::int64_t wait = blocked ? 2 * kRetryAfter : kRetryAfter;
+    retry_[i] = (s / wait + 1) * wait;  // on the common clock (kRetryAfter)
     return;
   }
   integrator_->enter_free_flight(i);

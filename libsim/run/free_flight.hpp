@@ -96,7 +96,15 @@ struct FlightCounters {
 class FreeFlight {
  public:
   static constexpr std::int64_t kMinHorizon = 16;  // freeing costs about as much as this many steps
-  static constexpr std::int64_t kRetryAfter = 8;   // a disk that could not be freed is tried again this many steps on
+  // A disk that could not be freed is tried again at the next multiple of
+  // kRetryAfter steps, or of 2 kRetryAfter when an active disk close by
+  // blocked it (that one mostly stays a while). The multiples are a clock
+  // common to all disks, so two disks that have just parted are tried at the
+  // same step, where horizon() lets the one tried first pass the other (it
+  // can fly now too). Each retried s + 8 on its own clock, they mostly missed
+  // each other: in the clustered fig4 state 85% of the blocked tries were a
+  // partner in free flight whose retry was not yet due (docs/performance.md).
+  static constexpr std::int64_t kRetryAfter = 8;
   static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max() / 4;
   // A dense flow: when more than a third of the disks are active (a measured
   // break-even, docs/performance.md), the schedule costs more than it saves (an active disk is stepped through index lists, checked

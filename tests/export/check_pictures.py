@@ -36,8 +36,14 @@ check("PNG format", png.format == "PNG", str(png.format))
 check("PNG width", png.size[0] == 1600, str(png.size))
 pixels = Counter(png.convert("RGB").getdata())
 grey = pixels[(190, 190, 190)]
-disk_colours = [c for c, k in pixels.items() if k > 1000 and c not in ((255, 255, 255), (0, 0, 0), (190, 190, 190))]
-check("one colour per moving disk (12)", len(disk_colours) == 12, str(sorted(disk_colours)))
+disk_colours = {c: k for c, k in pixels.items() if k > 1000 and c not in ((255, 255, 255), (0, 0, 0), (190, 190, 190))}
+# Each disk is one flat colour of its speed; two disks at nearly the same speed
+# can share one, so a colour covers a whole number of disks, and the 12 disks
+# are counted by area (the smallest colour being one whole disk).
+one = min(disk_colours.values()) if disk_colours else 1
+wholes = {c: k / one for c, k in disk_colours.items()}
+check("each disk colour covers whole disks", all(abs(w - round(w)) < 0.05 for w in wholes.values()), str(wholes))
+check("the disks' colours cover 12 disks", round(sum(wholes.values())) == 12, str(sorted(disk_colours.items())))
 check("the fastest disk is at the top of the colour scale (red)", pixels[(255, 0, 0)] > 1000, str(pixels[(255, 0, 0)]))
 check("the base is drawn (grey)", grey > 20 * 1000, str(grey))
 
@@ -59,4 +65,4 @@ check("GIF frames (t = 5, 10, 15, 20, 25)", gif.n_frames == 5, str(gif.n_frames)
 check("GIF frame duration 1/4 s", gif.info.get("duration") == 250, str(gif.info.get("duration")))
 if failures:
     sys.exit("\n".join(failures))
-print("Pillow: PNG 1600 px wide with 12 disk colours, red fastest, grey base; SVG with its labels; GIF of 5 frames at 4 fps")
+print("Pillow: PNG 1600 px wide with 12 disks in their speed colours, red fastest, grey base; SVG with its labels; GIF of 5 frames at 4 fps")
