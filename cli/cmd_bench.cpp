@@ -193,10 +193,12 @@ int bench_free_flight(int repeats, const std::vector<std::string>& only, const s
                 b.cpu_median() / a.cpu_median(), 100.0 * b.stepped_share, 100.0 * b.contact_share, b.events_per_time,
                 a.contacts_per_disk_step, b.contacts_per_disk_step);
   std::printf("\nmps/s: moving-particle-steps (disks x steps) per second of the benchmark thread's CPU time.\n"
-              "stepped: disk-steps integrated by stepping with jumps on; contact: of those, in contact;\n"
+              "stepped: disk-steps integrated by stepping with jumps on; contact: of those, in contact\n"
+              "(inside a dense window read on one step in %lld);\n"
               "events/t: disks freed or woken per unit of simulated time;\n"
               "c/ds: contacts (base and pairs) per disk-step in each mode's windows: the two modes' runs part\n"
-              "ways (the flow is chaotic), and where these differ the windows differ in physics, not only in cost.\n");
+              "ways (the flow is chaotic), and where these differ the windows differ in physics, not only in cost.\n",
+              static_cast<long long>(sim::Run::kWindowContactEvery));
   // Where flights end: which bound wakes the disks, per unit of simulated time.
   std::printf("\nwakes per unit time, by what ended the flight; list builds: the schedule's rebuilds of the pair\n"
               "list; ref moves: disks at the list's reach whose reference alone moved (no rebuild)\n%-12s", "scene");
