@@ -498,7 +498,6 @@ void FreeFlight::set_wake(std::size_t i, std::int64_t w, WakeCause why) {
   if (!defer_queue_) queue_event(w, i);
 }
 
-
 void FreeFlight::try_free(std::size_t i, std::int64_t s) {
   bool blocked = false;
   const std::int64_t w = horizon(i, s, blocked);

@@ -64,9 +64,8 @@ static_assert(std::size(kWakeCauseNames) == static_cast<std::size_t>(WakeCause::
 struct FlightCounters {
   std::int64_t active_disk_steps = 0;   // disk-steps integrated by stepping
   std::int64_t contact_disk_steps = 0;  // of those, disk-steps in contact (outside dense windows)
-  // Inside a dense window nothing reads which disk touched something (no try
-  // is looked at), and marking them cost 7% of a dense flow's time: contact
-  // is read there only on every Run::kWindowContactEvery-th step.
+  // Inside a dense window contact is read only on every
+  // Run::kWindowContactEvery-th step (Run::step_active says why).
   std::int64_t window_disk_steps = 0;          // of active_disk_steps, inside dense windows
   std::int64_t window_sampled_disk_steps = 0;  // of those, on the steps contact was read
   std::int64_t window_sampled_contact_disk_steps = 0;
