@@ -69,14 +69,19 @@ class BaseTerm final : public ForceTerm {
     // disk's centre to round-off, and then the candidates k0, k0 + 1 still
     // hold it and the other is s = (1 + 2 epsilon) d away: the same contacts
     // either way (the dense flow steps about 8% faster without the division).
-    const std::int64_t k0 = static_cast<std::int64_t>(std::floor(xi * inv_spacing_));
+    // The distances take the floor as a double (exact: |k0| < 2^53), so that
+    // the chain from the predicted x to the force has no integer round trip;
+    // the integer is for the history's key alone, off that chain. Same bits:
+    // double(k0 + c) is k0d + c exactly.
+    const double k0d = std::floor(xi * inv_spacing_);
+    [[maybe_unused]] const std::int64_t k0 = static_cast<std::int64_t>(k0d);
     // Below the bumps' tops most disks still touch neither glued disk (a
     // dense flow hops over them): both distances first, and such a disk
     // costs only them and the history's reset.
     const double ry = -yi;
     double rxs[2], r2s[2];
     for (int c = 0; c < 2; ++c) {
-      rxs[c] = static_cast<double>(k0 + c) * spacing - xi;  // r_ij = r_glued - r_i
+      rxs[c] = (k0d + static_cast<double>(c)) * spacing - xi;  // r_ij = r_glued - r_i
       r2s[c] = rxs[c] * rxs[c] + ry * ry;
     }
     if (!(r2s[0] < kDiameter * kDiameter) && !(r2s[1] < kDiameter * kDiameter)) {
