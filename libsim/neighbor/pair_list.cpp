@@ -153,13 +153,20 @@ void PairList::build(const State& s) {
 
   // 2. Pairs within the cutoff: same column, then the next column (periodic).
   // Each unordered pair is met once (C >= 3, or one column), as (lo, hi).
-  pairs_.clear();
+  // Every candidate is written and the cursor moves on by the test: whether a
+  // candidate is in reach follows no pattern, and inside a run (not in a warm
+  // loop over one state) the branch it replaces was mispredicted often.
   const Slot* slot = slots_.data();
+  std::size_t m = 0;
+  auto room = [&](std::size_t more) {
+    if (pairs_.size() < m + more) pairs_.resize(std::max(2 * pairs_.size(), m + more));
+  };
   auto consider = [&](const Slot& a, const Slot& b) {
     double dx = b.x - a.x;
     dx -= L * std::nearbyint(dx * inv_L);
     const double dy = b.y - a.y;
-    if (dx * dx + dy * dy < rc2) pairs_.push_back({std::min(a.i, b.i), std::max(a.i, b.i)});
+    pairs_[m] = {std::min(a.i, b.i), std::max(a.i, b.i)};
+    m += dx * dx + dy * dy < rc2;
   };
   for (int c = 0; c < C; ++c) {
     const std::uint32_t b0 = column_start_[c], b1 = column_start_[c + 1];
@@ -168,14 +175,17 @@ void PairList::build(const State& s) {
     std::uint32_t from = n0;  // the next column's first disk in reach, moving up with ya
     for (std::uint32_t ka = b0; ka < b1; ++ka) {
       const double ya = slot[ka].y;
+      room(b1 - ka);
       for (std::uint32_t kb = ka + 1; kb < b1 && slot[kb].y - ya < cutoff_; ++kb) consider(slot[ka], slot[kb]);
       if (C == 1) continue;
       // The first kb with y >= ya - cutoff (the lower bound of it); ya only grows along the column.
       const double low = ya - cutoff_;
       while (from < n1 && slot[from].y < low) ++from;
+      room(n1 - from);
       for (std::uint32_t kb = from; kb < n1 && slot[kb].y < ya + cutoff_; ++kb) consider(slot[ka], slot[kb]);
     }
   }
+  const std::size_t found = m;
 
   // 3. CSR rows by a counting sort on i, each row then by j: the order of a
   // sort of the (i, j) pairs. The new list is built in the spare buffers and
@@ -183,16 +193,28 @@ void PairList::build(const State& s) {
   std::vector<std::uint32_t>& row_start = spare_row_start_;
   std::vector<std::uint32_t>& neighbour = spare_neighbour_;
   std::vector<std::uint32_t>& owner = spare_owner_;
+  // Two counting sorts, by j and then (stable) by i, give each row its j in
+  // increasing order without comparing: the per-row insertion sort it
+  // replaces branched on every entry.
   row_start.assign(n + 1, 0);
-  neighbour.resize(pairs_.size());
-  owner.resize(pairs_.size());
-  for (const auto& p : pairs_) ++row_start[p.first + 1];
-  for (std::size_t i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
-  fill_.assign(row_start.begin(), row_start.end() - 1);
-  for (const auto& p : pairs_) neighbour[fill_[p.first]++] = p.second;
+  fill_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < found; ++k) {
+    ++row_start[pairs_[k].first + 1];
+    ++fill_[pairs_[k].second + 1];
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    sort_short(neighbour.data() + row_start[i], neighbour.data() + row_start[i + 1], std::less<std::uint32_t>{});
-    std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::uint32_t>(i));
+    row_start[i + 1] += row_start[i];
+    fill_[i + 1] += fill_[i];
+  }
+  by_j_.resize(found);
+  for (std::size_t k = 0; k < found; ++k) by_j_[fill_[pairs_[k].second]++] = pairs_[k];
+  fill_.assign(row_start.begin(), row_start.end() - 1);
+  neighbour.resize(found);
+  owner.resize(found);
+  for (const auto& [i, j] : by_j_) {
+    const std::uint32_t e = fill_[i]++;
+    neighbour[e] = j;
+    owner[e] = i;
   }
 
   if (!stores_.empty()) {

@@ -148,6 +148,7 @@ class PairList {
   std::vector<std::uint32_t> spare_row_start_, spare_neighbour_, spare_owner_;
   std::vector<Slot> slots_;  // the disks column by column, each column by height
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;  // (i, j), i < j, as found
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_j_;   // the same, by j
 };
 
 // Whether any of n disks at (x, y) is more than `limit` from its reference
