@@ -19,6 +19,7 @@
 #include "libanalysis/present/table.hpp"
 #include "libsim/contact/analytic.hpp"
 #include "libsim/contact/coefficients.hpp"
+#include "libsim/core/cpu_time.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/format.hpp"
 #include "libsim/core/version.hpp"
@@ -186,11 +187,6 @@ FlowResult combine_seeds(const std::vector<const Record*>& seeds) {
   return out;
 }
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -224,9 +220,9 @@ void time_points(const AccuracyConfig& c, std::vector<Point>& points) {
       if (!runs[k]) continue;
       const double before = stepped(*runs[k]);
       const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = thread_cpu_seconds();
+      const double c0 = sim::thread_cpu_seconds();
       runs[k]->advance(c.timing_steps);
-      cpu[k].push_back(thread_cpu_seconds() - c0);
+      cpu[k].push_back(sim::thread_cpu_seconds() - c0);
       evaluations[k] += stepped(*runs[k]) - before;
       wall[k].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }

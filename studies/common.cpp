@@ -90,9 +90,10 @@ std::string cost_line(const std::string& label, const EnsembleOutcome& e) {
     for (std::size_t k = 0; k < e.tasks_per_rank.size(); ++k) per_rank += fmt(" %zu", e.tasks_per_rank[k]);
     per_rank += ")";
   }
-  return fmt("%s: %zu tasks, %zu run now and %zu reused, in %ldm%02lds (%.1f s) on %d thread%s x %d rank%s", label.c_str(),
-             e.results.size(), e.computed, e.reused, t / 60, t % 60, e.wall_seconds, e.jobs, e.jobs == 1 ? "" : "s",
-             e.ranks, e.ranks == 1 ? "" : "s") + per_rank;
+  return fmt("%s: %zu tasks, %zu run now and %zu reused, in %ldm%02lds (%.1f s) on %d thread%s x %d rank%s; %.1f s of CPU in the "
+             "tasks run now (each task's in DIR/tasks/<id>.cost)",
+             label.c_str(), e.results.size(), e.computed, e.reused, t / 60, t % 60, e.wall_seconds, e.jobs,
+             e.jobs == 1 ? "" : "s", e.ranks, e.ranks == 1 ? "" : "s", e.cpu_seconds) + per_rank;
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

@@ -21,6 +21,7 @@
 
 #include "studies/progress.hpp"
 #include "studies/mpi.hpp"
+#include "libsim/core/cpu_time.hpp"
 #include "libsim/core/errors.hpp"
 #include "libsim/core/random.hpp"
 
@@ -90,6 +91,17 @@ void save_task(const std::string& dir, const Task& t, const Record& result) {
   write_file_atomic(task_path(dir, t), file.to_text() + result.to_text());
 }
 
+// ---- DIR/tasks/<id>.cost: what a task took, beside its result ----
+// Kept out of the result file so that a study's results are the same bytes on
+// any machine; written after it, so a cost file never names a missing result.
+// A reused task keeps the cost file of the run that computed it.
+void save_cost(const std::string& dir, const Task& t, double cpu_seconds, double wall_seconds) {
+  if (dir.empty()) return;
+  char times[96];
+  std::snprintf(times, sizeof times, "cpu_seconds = %.3f\nwall_seconds = %.3f\n", cpu_seconds, wall_seconds);
+  write_file_atomic(dir + "/tasks/" + t.id + ".cost", "task = " + t.id + "\n" + times);
+}
+
 // ---- the shared state of one process's workers ----
 
 struct Shared {
@@ -100,6 +112,7 @@ struct Shared {
   std::mutex m;
   std::condition_variable cv;
   std::size_t done = 0, running = 0;
+  double cpu_seconds = 0.0;  // of the tasks finished here and received from other ranks
   std::exception_ptr error;
   std::atomic<bool> abort{false};
 
@@ -117,12 +130,18 @@ struct Shared {
       ++running;
     }
     try {
+      const auto w0 = std::chrono::steady_clock::now();
+      const double c0 = sim::thread_cpu_seconds();
       Record r = (*work)(i);
+      const double cpu = sim::thread_cpu_seconds() - c0;
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
       // Through the text form, as a reused or received result would come: same bits either way.
       Record back = *Record::from_text(r.to_text());
       save_task(dir, (*tasks)[i], back);
+      save_cost(dir, (*tasks)[i], cpu, wall);
       std::lock_guard lock(m);
       (*results)[i] = std::move(back);
+      cpu_seconds += cpu;
       ++done;
       --running;
     } catch (const sim::InputError& e) {
@@ -145,15 +164,20 @@ int resolve_jobs(int jobs) {
 }
 
 // Message tags and layout: up (worker -> rank 0) = int64 task (-1: none),
-// char want (a new task), char bye (finished), then the result text;
-// down (rank 0 -> worker) = int64 task, -1 when none is left.
+// char want (a new task), char bye (finished), double CPU seconds and double
+// wall seconds of the task, then the result text; down (rank 0 -> worker) =
+// int64 task, -1 when none is left.
 constexpr int kUp = 71, kDown = 72;
+constexpr std::size_t kUpHeader = 26;
 
-std::string up_message(std::int64_t task, bool want, bool bye, const std::string& text = {}) {
-  std::string m(10, '\0');
+std::string up_message(std::int64_t task, bool want, bool bye, const std::string& text = {}, double cpu = 0.0,
+                       double wall = 0.0) {
+  std::string m(kUpHeader, '\0');
   std::memcpy(m.data(), &task, 8);
   m[8] = want ? 1 : 0;
   m[9] = bye ? 1 : 0;
+  std::memcpy(m.data() + 10, &cpu, 8);
+  std::memcpy(m.data() + 18, &wall, 8);
   return m + text;
 }
 std::string down_message(std::int64_t task) {
@@ -170,7 +194,12 @@ std::int64_t task_of(const std::string& m) {
 // Rank > 0: ask rank 0 for tasks, run them on `jobs` threads, send results back.
 void worker_rank(Shared& sh, int jobs) {
   std::deque<std::size_t> inbox;                        // tasks given to this rank, not started
-  std::deque<std::pair<std::size_t, std::string>> outbox;  // finished, not yet sent
+  struct Finished {
+    std::size_t task;
+    std::string text;
+    double cpu, wall;
+  };
+  std::deque<Finished> outbox;  // finished, not yet sent
   bool stop = false, no_more = false;
   std::vector<std::thread> threads;
   std::mutex qm;
@@ -187,22 +216,26 @@ void worker_rank(Shared& sh, int jobs) {
           inbox.pop_front();
         }
         std::string text;
+        const auto w0 = std::chrono::steady_clock::now();
+        const double c0 = sim::thread_cpu_seconds();
         try {
           text = (*sh.work)(i).to_text();
         } catch (const std::exception& e) {
           std::fprintf(stderr, "granflow: rank %d, task %s: %s\n", mpi::rank(), (*sh.tasks)[i].id.c_str(), e.what());
           mpi::abort_all(1);
         }
+        const double cpu = sim::thread_cpu_seconds() - c0;
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
         {
           std::lock_guard lock(qm);
-          outbox.emplace_back(i, std::move(text));
+          outbox.push_back({i, std::move(text), cpu, wall});
         }
         qcv.notify_all();
       }
     });
   std::size_t in_flight = 0;
-  auto ask = [&](std::int64_t finished, const std::string& text) {
-    mpi::send(0, kUp, up_message(finished, !no_more, false, text));
+  auto ask = [&](std::int64_t finished, const std::string& text, double cpu, double wall) {
+    mpi::send(0, kUp, up_message(finished, !no_more, false, text, cpu, wall));
     if (no_more) return;
     const std::int64_t next = task_of(mpi::receive(0, kDown));
     if (next < 0) {
@@ -216,9 +249,9 @@ void worker_rank(Shared& sh, int jobs) {
     ++in_flight;
     qcv.notify_all();
   };
-  while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {});
+  while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {}, 0.0, 0.0);
   while (in_flight > 0) {
-    std::pair<std::size_t, std::string> out;
+    Finished out;
     {
       std::unique_lock lock(qm);
       qcv.wait(lock, [&] { return !outbox.empty(); });
@@ -226,8 +259,8 @@ void worker_rank(Shared& sh, int jobs) {
       outbox.pop_front();
     }
     --in_flight;
-    ask(static_cast<std::int64_t>(out.first), out.second);
-    while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {});
+    ask(static_cast<std::int64_t>(out.task), out.text, out.cpu, out.wall);
+    while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {}, 0.0, 0.0);
   }
   mpi::send(0, kUp, up_message(-1, false, true));
   {
@@ -325,19 +358,26 @@ EnsembleOutcome run_ensemble_here(const std::vector<Task>& tasks, const std::fun
       const bool want = msg.size() > 8 && msg[8] != 0, bye = msg.size() > 9 && msg[9] != 0;
       if (finished >= 0) {
         const auto i = static_cast<std::size_t>(finished);
-        auto rec = Record::from_text(std::string_view(msg).substr(10));
+        double cpu = 0.0, wall = 0.0;
+        if (msg.size() >= kUpHeader) {
+          std::memcpy(&cpu, msg.data() + 10, 8);
+          std::memcpy(&wall, msg.data() + 18, 8);
+        }
+        auto rec = msg.size() >= kUpHeader ? Record::from_text(std::string_view(msg).substr(kUpHeader)) : std::nullopt;
         if (!rec) {
           std::fprintf(stderr, "granflow: rank %d sent a damaged result for task %s\n", from, tasks[i].id.c_str());
           mpi::abort_all(1);
         }
         try {
           save_task(options.dir, tasks[i], *rec);
+          save_cost(options.dir, tasks[i], cpu, wall);
         } catch (const std::exception& e) {
           std::fprintf(stderr, "granflow: %s\n", e.what());
           mpi::abort_all(1);
         }
         std::lock_guard lock(sh.m);
         results[i] = std::move(*rec);
+        sh.cpu_seconds += cpu;
         ++sh.done;
         --remote_running;
         ++out.tasks_per_rank[static_cast<std::size_t>(from)];
@@ -373,6 +413,7 @@ EnsembleOutcome run_ensemble_here(const std::vector<Task>& tasks, const std::fun
   }
   progress.show(sh.done, 0, true);
   out.computed = sh.done;
+  out.cpu_seconds = sh.cpu_seconds;
   std::size_t remote = 0;
   for (std::size_t k = 1; k < out.tasks_per_rank.size(); ++k) remote += out.tasks_per_rank[k];
   out.tasks_per_rank[0] = sh.done - remote;

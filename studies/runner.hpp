@@ -41,6 +41,10 @@ struct EnsembleOutcome {
   std::size_t computed = 0;      // run now
   std::size_t reused = 0;        // read back from DIR
   double wall_seconds = 0.0;
+  // CPU seconds of the tasks run now, summed over threads and ranks; each
+  // task's own is in DIR/tasks/<id>.cost (never in its result, whose bits
+  // must not depend on the machine).
+  double cpu_seconds = 0.0;
   int ranks = 1;
   int jobs = 1;
   std::vector<std::size_t> tasks_per_rank;  // of those run now, how many each rank ran

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 
+#include "libsim/core/cpu_time.hpp"
 #include "libsim/run/run.hpp"
 
 namespace granflow::sim {
@@ -14,11 +14,6 @@ double median_of(std::vector<double> r) {
   std::sort(r.begin(), r.end());
   const std::size_t m = r.size() / 2;
   return r.size() % 2 ? r[m] : 0.5 * (r[m - 1] + r[m]);
-}
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 }  // namespace
 

@@ -12,6 +12,7 @@
 
 #include "studies/regimes.hpp"
 #include "studies/runner.hpp"
+#include "libsim/core/cpu_time.hpp"
 #include "libsim/core/errors.hpp"
 #include "shell.hpp"
 
@@ -215,6 +216,48 @@ TEST(Runner, StoresTasksAndReusesThem) {
   fs::remove_all(dir);
 }
 
+// What a task took is stored beside its result, never in it: the result's
+// bytes must not depend on the machine.
+TEST(Runner, EachTaskRunNowHasItsCpuTimeBesideItsResult) {
+  const std::string dir = granflow::test::temp_dir("cost");
+  const int n = 4;
+  const auto t = tasks(n);
+  RunnerOptions o;
+  o.quiet = true;
+  o.dir = dir;
+  o.jobs = 2;
+  // Task i burns (i + 1) x 20 ms of its thread's CPU time.
+  auto work = [&](std::size_t i) {
+    const double c0 = granflow::sim::thread_cpu_seconds();
+    volatile double sink = 0.0;
+    while (granflow::sim::thread_cpu_seconds() - c0 < 0.02 * static_cast<double>(i + 1)) sink = sink + 1.0;
+    return fake(i, n);
+  };
+  const auto first = run_ensemble(t, work, o);
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const std::string id = "task" + std::to_string(i);
+    const auto cost = Record::from_text(granflow::test::read_file(dir + "/tasks/" + id + ".cost"));
+    ASSERT_TRUE(cost) << id;
+    EXPECT_EQ(cost->text("task"), id);
+    const double cpu = cost->real("cpu_seconds"), wall = cost->real("wall_seconds");
+    EXPECT_GE(cpu, 0.02 * (i + 1) - 0.001) << id;
+    EXPECT_LT(cpu, 0.02 * (i + 1) + 0.5) << id;
+    EXPECT_GE(wall + 0.002, cpu) << id;  // one thread cannot use more CPU than time passed (to the files' rounding)
+    sum += cpu;
+    EXPECT_EQ(granflow::test::read_file(dir + "/tasks/" + id + ".txt").find("seconds"), std::string::npos) << id;
+  }
+  EXPECT_NEAR(first.cpu_seconds, sum, 0.01);
+  EXPECT_EQ(task_files(dir), static_cast<std::size_t>(n));  // the cost files are not results
+  // Reused: nothing run, and the cost files are those of the run that computed them.
+  const std::string kept = granflow::test::read_file(dir + "/tasks/task3.cost");
+  const auto second = run_ensemble(t, work, o);
+  EXPECT_EQ(second.computed, 0u);
+  EXPECT_EQ(second.cpu_seconds, 0.0);
+  EXPECT_EQ(granflow::test::read_file(dir + "/tasks/task3.cost"), kept);
+  fs::remove_all(dir);
+}
+
 TEST(Runner, AStudyGivesTheSameBitsOnOneAndTwoThreads) {
   RegimesOptions o = small_regimes();
   o.study.runner.jobs = 1;
@@ -276,5 +319,16 @@ TEST(Runner, MpiRanksGiveTheSameResultAsThreads) {
   const std::string err = granflow::test::read_file(dir + "/mpi.err");
   EXPECT_NE(err.find("x 2 ranks"), std::string::npos) << err;
   EXPECT_EQ(task_files(dir + "/mpi"), 12u);  // rank 0 stored every task, whoever ran it
+  // and every task's cost, sent with its result
+  std::size_t costs = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/mpi/tasks"))
+    if (e.path().extension() == ".cost") {
+      const auto cost = Record::from_text(granflow::test::read_file(e.path().string()));
+      ASSERT_TRUE(cost) << e.path();
+      EXPECT_GT(cost->real("cpu_seconds"), 0.0) << e.path();
+      EXPECT_EQ(cost->text("task") + ".cost", e.path().filename().string());
+      ++costs;
+    }
+  EXPECT_EQ(costs, 12u);
   fs::remove_all(dir);
 }
