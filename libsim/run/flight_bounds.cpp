@@ -38,12 +38,12 @@ double first_base_touch(double x, double y, double vx, double vy, double g_x, do
       uy = vy + g_y * t;
     }
     const double k0 = std::floor(px / spacing);
-    double h = first_root(-0.5 * g, -std::sqrt(ux * ux + uy * uy), 2.0 * spacing - kReach);  // the far ones
+    double h = first_root_falling(-0.5 * g, -std::sqrt(ux * ux + uy * uy), 2.0 * spacing - kReach);  // the far ones
     for (int c = -1; c <= 2; ++c) {
       const double rx = px - (k0 + c) * spacing, ry = py;
       const double f = std::sqrt(rx * rx + ry * ry);
       if (!(f > kReach)) return t;  // touching now
-      h = std::min(h, first_root(-0.5 * g, (rx * ux + ry * uy) / f, f - kReach));
+      h = std::min(h, first_root_falling(-0.5 * g, (rx * ux + ry * uy) / f, f - kReach));
     }
     if (h < 0.25 * dt) return t;  // a touch within a step
     t += h;

@@ -32,6 +32,20 @@ inline double first_root(double a, double b, double c) {
   return t;
 }
 
+// first_root for a <= 0 (a falling distance: the bound of first_base_touch),
+// the same value to the bit: with c > 0 the roots have opposite signs, so
+// the one positive root is q / a or c / q, whichever the sign of q gives,
+// one division where first_root takes two.
+inline double first_root_falling(double a, double b, double c) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!(c > 0.0)) return 0.0;
+  if (a == 0.0) return b >= 0.0 ? kInf : -c / b;  // no gravity: first_root's linear case
+  const double disc = b * b - 4.0 * a * c;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  const double t = q < 0.0 ? q / a : c / q;  // NaN q: NaN t, never > 0
+  return t > 0.0 ? t : kInf;
+}
+
 // The first time at which a disk flying from (x, y) with velocity (vx, vy)
 // under gravity (g_x, g_y) could touch a glued disk of the base (centres at
 // x = k spacing, y = 0, spacing >= d), looked for up to t_cap; infinity if not

@@ -489,6 +489,31 @@ TEST(FlightBounds, FirstRootIsTheEarliestPositiveRoot) {
   EXPECT_NEAR(sim::first_root(1e-12, -1.0, 1e-3), 1e-3, 1e-15);    // no cancellation at small a
 }
 
+// The falling form gives first_root's value to the bit for a < 0 (the base
+// bound's distances fall under |g|), at the signs and zeros where the two
+// take different branches too; a = -0 (no gravity) as first_root's linear case.
+TEST(FlightBounds, FirstRootFallingIsFirstRootToTheBit) {
+  sim::Random rng(11);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
+  auto same = [](double a, double b, double c) {
+    const double u = sim::first_root(a, b, c), v = sim::first_root_falling(a, b, c);
+    EXPECT_TRUE(u == v || (std::isnan(u) && std::isnan(v))) << a << " " << b << " " << c << ": " << u << " vs " << v;
+  };
+  for (int k = 0; k < 200000; ++k) {
+    const double a = -std::pow(10.0, in(-12.0, 3.0));
+    const double b = (rng.uniform() < 0.5 ? -1.0 : 1.0) * std::pow(10.0, in(-12.0, 3.0));
+    const double c = std::pow(10.0, in(-12.0, 3.0));
+    same(a, b, c);
+    same(a, b, -c);
+  }
+  for (double a : {-0.5, -1e-300, -0.0})
+    for (double b : {0.0, -0.0, 1.0, -1.0, 1e-200, -1e-200})
+      for (double c : {0.0, 1.0, 1e-300, -1.0}) same(a, b, c);
+  same(-0.5, std::numeric_limits<double>::quiet_NaN(), 1.0);
+  EXPECT_DOUBLE_EQ(sim::first_root_falling(-0.5, 0.0, 2.0), 2.0);  // 2 - t^2/2: t = 2
+  EXPECT_DOUBLE_EQ(sim::first_root_falling(-1.0, 1.0, 2.0), 2.0);  // (2 - t)(1 + t)
+}
+
 // The base bound is never late: over random flights near the base (hops,
 // grazing runs between bumps, fast skims, bumps far apart), the predicted
 // touch is never after the first marched touch, and it is tight: for most
