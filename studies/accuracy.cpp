@@ -187,7 +187,6 @@ FlowResult combine_seeds(const std::vector<const Record*>& seeds) {
   return out;
 }
 
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t m = v.size() / 2;

@@ -56,7 +56,9 @@ using Clock = std::chrono::steady_clock;
 
 // ---- task files: DIR/tasks/<id>.txt = "task", "input" (hash), then the result ----
 
-std::string task_path(const std::string& dir, const Task& t) { return dir + "/tasks/" + t.id + ".txt"; }
+std::string task_path(const std::string& dir, const Task& t, const char* ext = ".txt") {
+  return dir + "/tasks/" + t.id + ext;
+}
 
 // Bumped when the task file layout changes for every study, so older task
 // files are refused (as "other inputs") instead of being misread; a study
@@ -95,12 +97,29 @@ void save_task(const std::string& dir, const Task& t, const Record& result) {
 // Kept out of the result file so that a study's results are the same bytes on
 // any machine; written after it, so a cost file never names a missing result.
 // A reused task keeps the cost file of the run that computed it.
-void save_cost(const std::string& dir, const Task& t, double cpu_seconds, double wall_seconds) {
+struct TaskCost {
+  double cpu = 0.0, wall = 0.0;
+};
+void save_cost(const std::string& dir, const Task& t, const TaskCost& cost) {
   if (dir.empty()) return;
-  char times[96];
-  std::snprintf(times, sizeof times, "cpu_seconds = %.3f\nwall_seconds = %.3f\n", cpu_seconds, wall_seconds);
-  write_file_atomic(dir + "/tasks/" + t.id + ".cost", "task = " + t.id + "\n" + times);
+  Record file;
+  file.set("task", t.id);
+  file.set("cpu_seconds", cost.cpu);
+  file.set("wall_seconds", cost.wall);
+  write_file_atomic(task_path(dir, t, ".cost"), file.to_text());
 }
+
+// What the calling thread spends from its construction to cost().
+class TaskClock {
+ public:
+  TaskCost cost() const {
+    return {sim::thread_cpu_seconds() - cpu0_, std::chrono::duration<double>(Clock::now() - wall0_).count()};
+  }
+
+ private:
+  Clock::time_point wall0_ = Clock::now();
+  double cpu0_ = sim::thread_cpu_seconds();
+};
 
 // ---- the shared state of one process's workers ----
 
@@ -130,18 +149,16 @@ struct Shared {
       ++running;
     }
     try {
-      const auto w0 = std::chrono::steady_clock::now();
-      const double c0 = sim::thread_cpu_seconds();
+      const TaskClock clock;
       Record r = (*work)(i);
-      const double cpu = sim::thread_cpu_seconds() - c0;
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      const TaskCost cost = clock.cost();
       // Through the text form, as a reused or received result would come: same bits either way.
       Record back = *Record::from_text(r.to_text());
       save_task(dir, (*tasks)[i], back);
-      save_cost(dir, (*tasks)[i], cpu, wall);
+      save_cost(dir, (*tasks)[i], cost);
       std::lock_guard lock(m);
       (*results)[i] = std::move(back);
-      cpu_seconds += cpu;
+      cpu_seconds += cost.cpu;
       ++done;
       --running;
     } catch (const sim::InputError& e) {
@@ -170,14 +187,13 @@ int resolve_jobs(int jobs) {
 constexpr int kUp = 71, kDown = 72;
 constexpr std::size_t kUpHeader = 26;
 
-std::string up_message(std::int64_t task, bool want, bool bye, const std::string& text = {}, double cpu = 0.0,
-                       double wall = 0.0) {
+std::string up_message(std::int64_t task, bool want, bool bye, const std::string& text = {}, const TaskCost& cost = {}) {
   std::string m(kUpHeader, '\0');
   std::memcpy(m.data(), &task, 8);
   m[8] = want ? 1 : 0;
   m[9] = bye ? 1 : 0;
-  std::memcpy(m.data() + 10, &cpu, 8);
-  std::memcpy(m.data() + 18, &wall, 8);
+  std::memcpy(m.data() + 10, &cost.cpu, 8);
+  std::memcpy(m.data() + 18, &cost.wall, 8);
   return m + text;
 }
 std::string down_message(std::int64_t task) {
@@ -197,7 +213,7 @@ void worker_rank(Shared& sh, int jobs) {
   struct Finished {
     std::size_t task;
     std::string text;
-    double cpu, wall;
+    TaskCost cost;
   };
   std::deque<Finished> outbox;  // finished, not yet sent
   bool stop = false, no_more = false;
@@ -216,26 +232,24 @@ void worker_rank(Shared& sh, int jobs) {
           inbox.pop_front();
         }
         std::string text;
-        const auto w0 = std::chrono::steady_clock::now();
-        const double c0 = sim::thread_cpu_seconds();
+        const TaskClock clock;
         try {
           text = (*sh.work)(i).to_text();
         } catch (const std::exception& e) {
           std::fprintf(stderr, "granflow: rank %d, task %s: %s\n", mpi::rank(), (*sh.tasks)[i].id.c_str(), e.what());
           mpi::abort_all(1);
         }
-        const double cpu = sim::thread_cpu_seconds() - c0;
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        const TaskCost cost = clock.cost();
         {
           std::lock_guard lock(qm);
-          outbox.push_back({i, std::move(text), cpu, wall});
+          outbox.push_back({i, std::move(text), cost});
         }
         qcv.notify_all();
       }
     });
   std::size_t in_flight = 0;
-  auto ask = [&](std::int64_t finished, const std::string& text, double cpu, double wall) {
-    mpi::send(0, kUp, up_message(finished, !no_more, false, text, cpu, wall));
+  auto ask = [&](std::int64_t finished, const std::string& text, const TaskCost& cost) {
+    mpi::send(0, kUp, up_message(finished, !no_more, false, text, cost));
     if (no_more) return;
     const std::int64_t next = task_of(mpi::receive(0, kDown));
     if (next < 0) {
@@ -249,7 +263,7 @@ void worker_rank(Shared& sh, int jobs) {
     ++in_flight;
     qcv.notify_all();
   };
-  while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {}, 0.0, 0.0);
+  while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {}, {});
   while (in_flight > 0) {
     Finished out;
     {
@@ -259,8 +273,8 @@ void worker_rank(Shared& sh, int jobs) {
       outbox.pop_front();
     }
     --in_flight;
-    ask(static_cast<std::int64_t>(out.task), out.text, out.cpu, out.wall);
-    while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {}, 0.0, 0.0);
+    ask(static_cast<std::int64_t>(out.task), out.text, out.cost);
+    while (!no_more && in_flight < static_cast<std::size_t>(jobs)) ask(-1, {}, {});
   }
   mpi::send(0, kUp, up_message(-1, false, true));
   {
@@ -358,10 +372,10 @@ EnsembleOutcome run_ensemble_here(const std::vector<Task>& tasks, const std::fun
       const bool want = msg.size() > 8 && msg[8] != 0, bye = msg.size() > 9 && msg[9] != 0;
       if (finished >= 0) {
         const auto i = static_cast<std::size_t>(finished);
-        double cpu = 0.0, wall = 0.0;
+        TaskCost cost;
         if (msg.size() >= kUpHeader) {
-          std::memcpy(&cpu, msg.data() + 10, 8);
-          std::memcpy(&wall, msg.data() + 18, 8);
+          std::memcpy(&cost.cpu, msg.data() + 10, 8);
+          std::memcpy(&cost.wall, msg.data() + 18, 8);
         }
         auto rec = msg.size() >= kUpHeader ? Record::from_text(std::string_view(msg).substr(kUpHeader)) : std::nullopt;
         if (!rec) {
@@ -370,14 +384,14 @@ EnsembleOutcome run_ensemble_here(const std::vector<Task>& tasks, const std::fun
         }
         try {
           save_task(options.dir, tasks[i], *rec);
-          save_cost(options.dir, tasks[i], cpu, wall);
+          save_cost(options.dir, tasks[i], cost);
         } catch (const std::exception& e) {
           std::fprintf(stderr, "granflow: %s\n", e.what());
           mpi::abort_all(1);
         }
         std::lock_guard lock(sh.m);
         results[i] = std::move(*rec);
-        sh.cpu_seconds += cpu;
+        sh.cpu_seconds += cost.cpu;
         ++sh.done;
         --remote_running;
         ++out.tasks_per_rank[static_cast<std::size_t>(from)];
