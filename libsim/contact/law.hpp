@@ -29,38 +29,43 @@ struct Law {
   }
 };
 
-// What a contact does to disk i; disk j (if it moves) gets -f and the same torque.
-struct ContactForce {
-  double fx = 0.0;
-  double fy = 0.0;
-  double torque = 0.0;  // (d/2) F_t, on i and on j alike
-  double F_n = 0.0;
-  double F_t = 0.0;
-  double overlap = 0.0;  // d - |r_ij|
+// What a contact does to disk i; disk j (if it moves) gets -f and the same
+// torque. T: double, or Lanes8 for eight contacts at once.
+template <class T>
+struct ContactForceOf {
+  T fx{0.0};
+  T fy{0.0};
+  T torque{0.0};  // (d/2) F_t, on i and on j alike
+  T F_n{0.0};
+  T F_t{0.0};
+  T overlap{0.0};  // d - |r_ij|
 };
+using ContactForce = ContactForceOf<double>;
 
 // One contact, docs/model.md: rx, ry = r_j - r_i with r2 = |r_ij|^2 < d^2;
 // dvx, dvy = v_j - v_i; omega_sum = omega_i + omega_j. u_t is this contact's
-// history (ignored by a frictionless law).
-template <class L>
-inline ContactForce evaluate(const L& law, double rx, double ry, double r2, double dvx, double dvy,
-                             [[maybe_unused]] double omega_sum, [[maybe_unused]] double& u_t) {
-  ContactForce f;
-  const double r = std::sqrt(r2);  // the one sqrt, paid only by touching pairs
-  const double inv_r = 1.0 / r;
-  const double nx = rx * inv_r, ny = ry * inv_r;
-  const double v_n = dvx * nx + dvy * ny;
+// history (ignored by a frictionless law). Written over the number type T
+// (double, or Lanes8: the same operations lane by lane, so the same bits).
+template <class L, class T>
+inline ContactForceOf<T> evaluate(const L& law, T rx, T ry, T r2, T dvx, T dvy, [[maybe_unused]] T omega_sum,
+                                  [[maybe_unused]] T& u_t) {
+  using std::sqrt;
+  ContactForceOf<T> f;
+  const T r = sqrt(r2);  // the one sqrt, paid only by touching pairs
+  const T inv_r = 1.0 / r;
+  const T nx = rx * inv_r, ny = ry * inv_r;
+  const T v_n = dvx * nx + dvy * ny;
   f.overlap = kDiameter - r;
   f.F_n = L::normal_model::force(law.c, f.overlap, v_n);
   f.fx = f.F_n * nx;
   f.fy = f.F_n * ny;
   if constexpr (L::tangential_model::kFriction) {
-    const double tx = -ny, ty = nx;  // t = (-n_y, n_x)
-    double v_t = dvx * tx + dvy * ty;
-    if constexpr (L::kSpin) v_t -= kRadius * omega_sum;
+    const T tx = -ny, ty = nx;  // t = (-n_y, n_x)
+    T v_t = dvx * tx + dvy * ty;
+    if constexpr (L::kSpin) v_t = v_t - kRadius * omega_sum;
     f.F_t = L::tangential_model::force(law.c, f.F_n, v_t, u_t, law.dt);
-    f.fx += f.F_t * tx;
-    f.fy += f.F_t * ty;
+    f.fx = f.fx + f.F_t * tx;
+    f.fy = f.fy + f.F_t * ty;
     f.torque = kRadius * f.F_t;
   }
   return f;

@@ -5,9 +5,12 @@
 // evaluated (the predicted state of gear3, the half-step velocity of Verlet).
 // A contact is born with u_t = 0 and its first step adds v_t dt, so u_t is the
 // integral of v_t from the step of touch-down (docs/model.md). A new law is a
-// struct here and a row of TangentialLaws (contact/law_list.hpp).
+// struct here and a row of TangentialLaws (contact/law_list.hpp). The forces
+// are written over a number type T, as the normal ones (contact/normal.hpp).
 #include <cmath>
 #include <string_view>
+
+#include "libsim/core/lanes.hpp"
 
 #include "libsim/contact/coefficients.hpp"
 #include "libsim/contact/law_list.hpp"
@@ -23,12 +26,15 @@ struct TangentialNone {
 
 // The step both laws below share: u_t advanced, then the trial force h_t and
 // the Coulomb cap mu |F_n| it is held to.
+template <class T>
 struct TangentialTrial {
-  double h_t, cap;
+  T h_t, cap;
 };
-inline TangentialTrial tangential_trial(const Coefficients& c, double F_n, double v_t, double& u_t, double dt) {
-  u_t += v_t * dt;
-  return {c.k_t * u_t + c.eta_t * v_t, c.mu * std::abs(F_n)};
+template <class T>
+inline TangentialTrial<T> tangential_trial(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
+  using std::abs;
+  u_t = u_t + v_t * dt;
+  return {c.k_t * u_t + c.eta_t * v_t, c.mu * abs(F_n)};
 }
 
 // As written: u_t keeps growing while the contact slides.
@@ -37,9 +43,11 @@ struct TangentialPaper {
   static constexpr std::string_view help = "u_t as written";
   static constexpr bool kFriction = true;
   static constexpr bool kNeedsStiffness = false;
-  static double force(const Coefficients& c, double F_n, double v_t, double& u_t, double dt) {
+  template <class T>
+  static T force(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
+    using std::abs, std::copysign;
     const auto [h_t, cap] = tangential_trial(c, F_n, v_t, u_t, dt);
-    return std::abs(h_t) <= cap ? h_t : std::copysign(cap, h_t);
+    return pick(abs(h_t) <= cap, h_t, copysign(cap, h_t));
   }
 };
 
@@ -51,11 +59,13 @@ struct TangentialCapped {
   static constexpr bool kFriction = true;
   static constexpr bool kNeedsStiffness = true;  // the reset divides by k_t: the scene refuses k_t = 0
   using Linear = TangentialPaper;                // a sticking contact never reaches the cap
-  static double force(const Coefficients& c, double F_n, double v_t, double& u_t, double dt) {
+  template <class T>
+  static T force(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
+    using std::abs, std::copysign;
     const auto [h_t, cap] = tangential_trial(c, F_n, v_t, u_t, dt);
-    if (std::abs(h_t) <= cap) return h_t;
-    const double F_t = std::copysign(cap, h_t);
-    u_t = (F_t - c.eta_t * v_t) / c.k_t;
+    const auto sticks = abs(h_t) <= cap;
+    const T F_t = pick(sticks, h_t, copysign(cap, h_t));
+    u_t = pick(sticks, u_t, (F_t - c.eta_t * v_t) / c.k_t);
     return F_t;
   }
 };

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "libsim/base/rough_base.hpp"
+#include "libsim/core/lanes.hpp"
 #include "libsim/contact/law.hpp"
 #include "libsim/forces/force_term.hpp"
 
@@ -40,13 +41,25 @@ class BaseTerm final : public ForceTerm {
     }
   }
 
-  // Most disks are in flight: the height test stays in the loop (one compare
-  // per disk), the contact work is done only below the bumps' tops.
+  // Every disk: eight at a time where the CPU has the lanes (a dense flow,
+  // stepped whole, has most of its disks below the bumps' tops, and one at a
+  // time its base contacts were half of its time), the rest one by one. Most
+  // disks of a dilute flow are in flight: one height test per disk (per eight
+  // in the lanes), the contact work only below the bumps' tops.
   void add(const State& s, Accel& a, std::int64_t step) override {
     const double* __restrict y = s.y.data();
-    for (std::size_t i = 0, n = s.size(); i < n; ++i)
+    std::size_t i = 0;
+    const std::size_t n = s.size();
+#if GRANFLOW_LANES8
+    if (lanes_)
+      for (; i + 8 <= n; i += 8) add_eight(s, a, step, i);
+#endif
+    for (; i < n; ++i)
       if (y[i] < RoughBase::reach()) add_one(s, a, step, i, nullptr);
   }
+  // For tests: the all-disk loop one disk at a time even where the lanes are
+  // (the two give the same bits; a test compares them).
+  void use_lanes(bool on) { lanes_ = on; }
   void add_on(const State& s, Accel& a, std::int64_t step, const ActiveDisks& active) override {
     active.disks.for_each([&](std::size_t i) {
       if (s.y[i] < RoughBase::reach()) add_one_called(s, a, step, i, active.touched);
@@ -133,8 +146,127 @@ class BaseTerm final : public ForceTerm {
     if constexpr (Law::kSpin) a.alpha[i] += torque * kInvInertia;
   }
 
+#if GRANFLOW_LANES8
+  // add_one for disks i .. i+7, lane by lane the same operations: both
+  // candidates evaluated in every lane and what does not touch dropped by
+  // selects; each disk's two history slots read and written as the scalar
+  // code does (a slot of a candidate that does not touch is cleared, the
+  // slots of a disk above the bumps' tops are left as they are). The slots of
+  // eight disks are sixteen contiguous entries: loads, permutes and stores,
+  // no gathers.
+  void add_eight(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i) {
+    const Lanes8 y = Lanes8::load(&s.y[i]);
+    const Mask8 below = y < RoughBase::reach();
+    if (!any(below)) return;
+    const Lanes8 x = Lanes8::load(&s.x[i]);
+    const Lanes8 k0d = floor(x * inv_spacing_);  // as add_one: by a product, the floor as a double
+    const Lanes8 ry = -y;
+    Lanes8 rx[2], r2[2];
+    Mask8 touch[2];
+    for (int c = 0; c < 2; ++c) {
+      rx[c] = (k0d + static_cast<double>(c)) * spacing_ - x;
+      r2[c] = rx[c] * rx[c] + ry * ry;
+      touch[c] = below & (r2[c] < kDiameter * kDiameter);
+    }
+    const Mask8 touched = touch[0] | touch[1];
+    [[maybe_unused]] __m256i keys[2];  // each candidate's glued disk, folded (as RoughBase::wrap)
+    [[maybe_unused]] __m256i old_key[2];
+    [[maybe_unused]] __m512i old_last[2];
+    [[maybe_unused]] Lanes8 old_u[2];
+    if constexpr (Law::kHistory) {
+      const __m512i k0 = _mm512_cvtpd_epi64(k0d.v);  // exact: k0d is a whole number
+      const __m512i n_s = _mm512_set1_epi64(base_.n_s);
+      // One fold each way holds for -n_s <= k < 2 n_s; a disk that far out of
+      // the box (never, in a run) is left to the scalar fold.
+      const __mmask8 far = _mm512_cmplt_epi64_mask(k0, _mm512_sub_epi64(_mm512_setzero_si512(), n_s)) |
+                           _mm512_cmpge_epi64_mask(_mm512_add_epi64(k0, _mm512_set1_epi64(1)),
+                                                   _mm512_add_epi64(n_s, n_s));
+      if (far & touched.m) {
+        for (std::size_t l = 0; l < 8; ++l)
+          if (s.y[i + l] < RoughBase::reach()) add_one(s, a, step, i + l, nullptr);
+        return;
+      }
+      for (int c = 0; c < 2; ++c) {
+        __m512i k = _mm512_add_epi64(k0, _mm512_set1_epi64(c));
+        k = _mm512_mask_add_epi64(k, _mm512_cmplt_epi64_mask(k, _mm512_setzero_si512()), k, n_s);
+        k = _mm512_mask_sub_epi64(k, _mm512_cmpge_epi64_mask(k, n_s), k, n_s);
+        keys[c] = low_halves(k);
+      }
+      // Slot q of disk i + l is entry 2 (i + l) + q: the even entries are slot 0.
+      const __m512i key16 = _mm512_loadu_si512(&key_[2 * i]);
+      old_key[0] = low_halves(key16);
+      old_key[1] = low_halves(high_to_low(key16));
+      const __m512i even = _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14), odd = _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15);
+      const __m512i la = _mm512_loadu_si512(&last_[2 * i]), lb = _mm512_loadu_si512(&last_[2 * i + 8]);
+      old_last[0] = _mm512_permutex2var_epi64(la, even, lb);
+      old_last[1] = _mm512_permutex2var_epi64(la, odd, lb);
+      const __m512d ua = _mm512_loadu_pd(&u_t_[2 * i]), ub = _mm512_loadu_pd(&u_t_[2 * i + 8]);
+      old_u[0] = _mm512_permutex2var_pd(ua, even, ub);
+      old_u[1] = _mm512_permutex2var_pd(ua, odd, ub);
+    }
+    Lanes8 fx(0.0), fy(0.0), torque(0.0);
+    [[maybe_unused]] Lanes8 u_new[2];
+    Lanes8 omega_sum(0.0);
+    if constexpr (Law::kSpin) omega_sum = Lanes8::load(&s.omega[i]);
+    const Lanes8 dvx = -Lanes8::load(&s.vx[i]), dvy = -Lanes8::load(&s.vy[i]);
+    Lanes8 max_overlap(stats_.max_overlap);
+    for (int c = 0; c < 2; ++c) {
+      if constexpr (Law::kHistory) u_new[c] = old_u[c];
+      if (!any(touch[c])) continue;
+      Lanes8 u(0.0);
+      if constexpr (Law::kHistory) {
+        const __m512i before = _mm512_set1_epi64(step - 1);
+        for (int slot = 0; slot < 2; ++slot) {  // in the scalar order: slot 1 last
+          const __mmask8 same = _mm256_cmpeq_epi32_mask(old_key[slot], keys[c]) &
+                                _mm512_cmpeq_epi64_mask(old_last[slot], before);
+          u = pick(Mask8{same}, old_u[slot], u);
+        }
+      }
+      const contact::ContactForceOf<Lanes8> f = contact::evaluate(law_, rx[c], ry, r2[c], dvx, dvy, omega_sum, u);
+      fx = pick(touch[c], fx + f.fx, fx);
+      fy = pick(touch[c], fy + f.fy, fy);
+      torque = pick(touch[c], torque + f.torque, torque);
+      max_overlap = pick(touch[c] & (max_overlap < f.overlap), f.overlap, max_overlap);  // std::max's rule
+      stats_.contacts += count(touch[c]);
+      if constexpr (Law::kHistory) u_new[c] = u;
+    }
+    if constexpr (Law::kHistory) {
+      const __m512i lo = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), hi = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
+      __m256i key_out[2];
+      __m512i last_out[2];
+      Lanes8 u_out[2];
+      for (int c = 0; c < 2; ++c) {
+        // Below the tops: the candidate's key where it touches, else -1; above: as it was.
+        const __m256i k = _mm256_mask_blend_epi32(touch[c].m, _mm256_set1_epi32(-1), keys[c]);
+        key_out[c] = _mm256_mask_blend_epi32(below.m, old_key[c], k);
+        last_out[c] = _mm512_mask_blend_epi64(touch[c].m, old_last[c], _mm512_set1_epi64(step));
+        u_out[c] = pick(touch[c], u_new[c], old_u[c]);
+      }
+      const __m512i key16 = _mm512_or_si512(widen_unsigned(key_out[0]), low_to_high(widen_unsigned(key_out[1])));
+      _mm512_storeu_si512(&key_[2 * i], key16);
+      _mm512_storeu_si512(&last_[2 * i], _mm512_permutex2var_epi64(last_out[0], lo, last_out[1]));
+      _mm512_storeu_si512(&last_[2 * i + 8], _mm512_permutex2var_epi64(last_out[0], hi, last_out[1]));
+      _mm512_storeu_pd(&u_t_[2 * i], _mm512_permutex2var_pd(u_out[0].v, lo, u_out[1].v));
+      _mm512_storeu_pd(&u_t_[2 * i + 8], _mm512_permutex2var_pd(u_out[0].v, hi, u_out[1].v));
+    }
+    if (!any(touched)) return;
+    // The greatest overlap: order does not matter (every overlap is >= 0, none NaN enters).
+    alignas(64) double m[8];
+    max_overlap.store(m);
+    for (double v : m) stats_.max_overlap = std::max(stats_.max_overlap, v);
+    Lanes8 ax = Lanes8::load(&a.ax[i]), ay = Lanes8::load(&a.ay[i]);
+    pick(touched, ax + fx / kMass, ax).store(&a.ax[i]);
+    pick(touched, ay + fy / kMass, ay).store(&a.ay[i]);
+    if constexpr (Law::kSpin) {
+      const Lanes8 al = Lanes8::load(&a.alpha[i]);
+      pick(touched, al + torque * kInvInertia, al).store(&a.alpha[i]);
+    }
+  }
+#endif
+
   Law law_;
   RoughBase base_;
+  bool lanes_ = true;
   double spacing_ = base_.spacing();
   double inv_spacing_ = 1.0 / spacing_;
   ContactStats stats_;
