@@ -9,6 +9,7 @@
 // double gives it.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #if defined(__AVX512F__) && defined(__AVX512DQ__) && defined(__AVX512VL__)
@@ -41,7 +42,15 @@ struct Lanes8 {
   explicit Lanes8(double d) : v(_mm512_set1_pd(d)) {}  // explicit: a double never turns into lanes unseen
   static Lanes8 load(const double* p) { return _mm512_loadu_pd(p); }
   void store(double* p) const { _mm512_storeu_pd(p, v); }
+  // The lanes of `live` read from p (the others 0, their memory not touched:
+  // a block at the end of the arrays); stored where `where` is set.
+  static Lanes8 load(const double* p, struct Mask8 live);
+  void store(double* p, struct Mask8 where) const;
 };
+inline Lanes8 Lanes8::load(const double* p, Mask8 live) { return _mm512_maskz_loadu_pd(live.m, p); }
+inline void Lanes8::store(double* p, Mask8 where) const { _mm512_mask_storeu_pd(p, where.m, v); }
+// The first k lanes (k <= 8).
+inline Mask8 first_lanes(std::size_t k) { return {static_cast<__mmask8>((1u << k) - 1u)}; }
 inline Lanes8 operator+(Lanes8 a, Lanes8 b) { return _mm512_add_pd(a.v, b.v); }
 inline Lanes8 operator-(Lanes8 a, Lanes8 b) { return _mm512_sub_pd(a.v, b.v); }
 inline Lanes8 operator*(Lanes8 a, Lanes8 b) { return _mm512_mul_pd(a.v, b.v); }

@@ -43,16 +43,17 @@ class BaseTerm final : public ForceTerm {
 
   // Every disk: eight at a time where the CPU has the lanes (a dense flow,
   // stepped whole, has most of its disks below the bumps' tops, and one at a
-  // time its base contacts were half of its time), the rest one by one. Most
-  // disks of a dilute flow are in flight: one height test per disk (per eight
-  // in the lanes), the contact work only below the bumps' tops.
+  // time its base contacts were half of its time), the last block masked;
+  // else one by one. Most disks of a dilute flow are in flight: one height
+  // test per eight disks (per disk one by one), the contact work only below
+  // the bumps' tops.
   void add(const State& s, Accel& a, std::int64_t step) override {
     const double* __restrict y = s.y.data();
     std::size_t i = 0;
     const std::size_t n = s.size();
 #if GRANFLOW_LANES8
     if (lanes_)
-      for (; i + 8 <= n; i += 8) add_eight(s, a, step, i);
+      for (; i < n; i += 8) add_eight(s, a, step, i, std::min<std::size_t>(8, n - i));
 #endif
     for (; i < n; ++i)
       if (y[i] < RoughBase::reach()) add_one(s, a, step, i, nullptr);
@@ -154,11 +155,12 @@ class BaseTerm final : public ForceTerm {
   // slots of a disk above the bumps' tops are left as they are). The slots of
   // eight disks are sixteen contiguous entries: loads, permutes and stores,
   // no gathers.
-  void add_eight(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i) {
-    const Lanes8 y = Lanes8::load(&s.y[i]);
-    const Mask8 below = y < RoughBase::reach();
+  void add_eight(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i, std::size_t disks) {
+    const Mask8 live = first_lanes(disks);  // the last block may hold fewer than eight disks
+    const Lanes8 y = Lanes8::load(s.y.data() + i, live);
+    const Mask8 below = live & (y < RoughBase::reach());
     if (!any(below)) return;
-    const Lanes8 x = Lanes8::load(&s.x[i]);
+    const Lanes8 x = Lanes8::load(s.x.data() + i, live);
     const Lanes8 k0d = floor(x * inv_spacing_);  // as add_one: by a product, the floor as a double
     const Lanes8 ry = -y;
     Lanes8 rx[2], r2[2];
@@ -169,6 +171,11 @@ class BaseTerm final : public ForceTerm {
       touch[c] = below & (r2[c] < kDiameter * kDiameter);
     }
     const Mask8 touched = touch[0] | touch[1];
+    // The block's history slots: 2 disks entries from 2 i, the first eight of
+    // them (disks i .. i+3) in one register of last_ and u_t_, the rest in another.
+    [[maybe_unused]] const auto slots = static_cast<__mmask16>((1u << (2 * disks)) - 1u);
+    [[maybe_unused]] const auto first = static_cast<__mmask8>(slots & 0xff);
+    [[maybe_unused]] const auto second = static_cast<__mmask8>(slots >> 8);
     [[maybe_unused]] __m256i keys[2];  // each candidate's glued disk, folded (as RoughBase::wrap)
     [[maybe_unused]] __m256i old_key[2];
     [[maybe_unused]] __m512i old_last[2];
@@ -182,7 +189,7 @@ class BaseTerm final : public ForceTerm {
                            _mm512_cmpge_epi64_mask(_mm512_add_epi64(k0, _mm512_set1_epi64(1)),
                                                    _mm512_add_epi64(n_s, n_s));
       if (far & touched.m) {
-        for (std::size_t l = 0; l < 8; ++l)
+        for (std::size_t l = 0; l < disks; ++l)
           if (s.y[i + l] < RoughBase::reach()) add_one(s, a, step, i + l, nullptr);
         return;
       }
@@ -193,22 +200,24 @@ class BaseTerm final : public ForceTerm {
         keys[c] = low_halves(k);
       }
       // Slot q of disk i + l is entry 2 (i + l) + q: the even entries are slot 0.
-      const __m512i key16 = _mm512_loadu_si512(&key_[2 * i]);
+      const __m512i key16 = _mm512_maskz_loadu_epi32(slots, key_.data() + 2 * i);
       old_key[0] = low_halves(key16);
       old_key[1] = low_halves(high_to_low(key16));
       const __m512i even = _mm512_setr_epi64(0, 2, 4, 6, 8, 10, 12, 14), odd = _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15);
-      const __m512i la = _mm512_loadu_si512(&last_[2 * i]), lb = _mm512_loadu_si512(&last_[2 * i + 8]);
+      const __m512i la = _mm512_maskz_loadu_epi64(first, last_.data() + 2 * i);
+      const __m512i lb = _mm512_maskz_loadu_epi64(second, last_.data() + 2 * i + 8);
       old_last[0] = _mm512_permutex2var_epi64(la, even, lb);
       old_last[1] = _mm512_permutex2var_epi64(la, odd, lb);
-      const __m512d ua = _mm512_loadu_pd(&u_t_[2 * i]), ub = _mm512_loadu_pd(&u_t_[2 * i + 8]);
+      const __m512d ua = _mm512_maskz_loadu_pd(first, u_t_.data() + 2 * i);
+      const __m512d ub = _mm512_maskz_loadu_pd(second, u_t_.data() + 2 * i + 8);
       old_u[0] = _mm512_permutex2var_pd(ua, even, ub);
       old_u[1] = _mm512_permutex2var_pd(ua, odd, ub);
     }
     Lanes8 fx(0.0), fy(0.0), torque(0.0);
     [[maybe_unused]] Lanes8 u_new[2];
     Lanes8 omega_sum(0.0);
-    if constexpr (Law::kSpin) omega_sum = Lanes8::load(&s.omega[i]);
-    const Lanes8 dvx = -Lanes8::load(&s.vx[i]), dvy = -Lanes8::load(&s.vy[i]);
+    if constexpr (Law::kSpin) omega_sum = Lanes8::load(s.omega.data() + i, live);
+    const Lanes8 dvx = -Lanes8::load(s.vx.data() + i, live), dvy = -Lanes8::load(s.vy.data() + i, live);
     Lanes8 max_overlap(stats_.max_overlap);
     for (int c = 0; c < 2; ++c) {
       if constexpr (Law::kHistory) u_new[c] = old_u[c];
@@ -243,23 +252,23 @@ class BaseTerm final : public ForceTerm {
         u_out[c] = pick(touch[c], u_new[c], old_u[c]);
       }
       const __m512i key16 = _mm512_or_si512(widen_unsigned(key_out[0]), low_to_high(widen_unsigned(key_out[1])));
-      _mm512_storeu_si512(&key_[2 * i], key16);
-      _mm512_storeu_si512(&last_[2 * i], _mm512_permutex2var_epi64(last_out[0], lo, last_out[1]));
-      _mm512_storeu_si512(&last_[2 * i + 8], _mm512_permutex2var_epi64(last_out[0], hi, last_out[1]));
-      _mm512_storeu_pd(&u_t_[2 * i], _mm512_permutex2var_pd(u_out[0].v, lo, u_out[1].v));
-      _mm512_storeu_pd(&u_t_[2 * i + 8], _mm512_permutex2var_pd(u_out[0].v, hi, u_out[1].v));
+      _mm512_mask_storeu_epi32(key_.data() + 2 * i, slots, key16);
+      _mm512_mask_storeu_epi64(last_.data() + 2 * i, first, _mm512_permutex2var_epi64(last_out[0], lo, last_out[1]));
+      _mm512_mask_storeu_epi64(last_.data() + 2 * i + 8, second, _mm512_permutex2var_epi64(last_out[0], hi, last_out[1]));
+      _mm512_mask_storeu_pd(u_t_.data() + 2 * i, first, _mm512_permutex2var_pd(u_out[0].v, lo, u_out[1].v));
+      _mm512_mask_storeu_pd(u_t_.data() + 2 * i + 8, second, _mm512_permutex2var_pd(u_out[0].v, hi, u_out[1].v));
     }
     if (!any(touched)) return;
     // The greatest overlap: order does not matter (every overlap is >= 0, none NaN enters).
     alignas(64) double m[8];
     max_overlap.store(m);
     for (double v : m) stats_.max_overlap = std::max(stats_.max_overlap, v);
-    Lanes8 ax = Lanes8::load(&a.ax[i]), ay = Lanes8::load(&a.ay[i]);
-    pick(touched, ax + fx / kMass, ax).store(&a.ax[i]);
-    pick(touched, ay + fy / kMass, ay).store(&a.ay[i]);
+    const Lanes8 ax = Lanes8::load(a.ax.data() + i, touched), ay = Lanes8::load(a.ay.data() + i, touched);
+    (ax + fx / kMass).store(a.ax.data() + i, touched);
+    (ay + fy / kMass).store(a.ay.data() + i, touched);
     if constexpr (Law::kSpin) {
-      const Lanes8 al = Lanes8::load(&a.alpha[i]);
-      pick(touched, al + torque * kInvInertia, al).store(&a.alpha[i]);
+      const Lanes8 al = Lanes8::load(a.alpha.data() + i, touched);
+      (al + torque * kInvInertia).store(a.alpha.data() + i, touched);
     }
   }
 #endif
