@@ -43,8 +43,8 @@ class BaseTerm final : public ForceTerm {
 
   // Every disk: eight at a time where the CPU has the lanes (a dense flow,
   // stepped whole, has most of its disks below the bumps' tops, and one at a
-  // time its base contacts were half of its time), the last block masked;
-  // else one by one. Most disks of a dilute flow are in flight: one height
+  // time its base contacts were half of its time), a last block of six or
+  // seven masked; else one by one. Most disks of a dilute flow are in flight: one height
   // test per eight disks (per disk one by one), the contact work only below
   // the bumps' tops.
   void add(const State& s, Accel& a, std::int64_t step) override {
@@ -52,8 +52,16 @@ class BaseTerm final : public ForceTerm {
     std::size_t i = 0;
     const std::size_t n = s.size();
 #if GRANFLOW_LANES8
-    if (lanes_)
-      for (; i < n; i += 8) add_eight(s, a, step, i, std::min<std::size_t>(8, n - i));
+    // A block costs about what six disks one by one do (a dense flow of 30
+    // disks ran as fast with 3 blocks and 6 disks as with 4 blocks): a short
+    // last block is left to the scalar loop.
+    if (lanes_) {
+      for (; i + 8 <= n; i += 8) add_eight(s, a, step, i, 8);
+      if (n - i >= 6) {
+        add_eight(s, a, step, i, n - i);
+        i = n;
+      }
+    }
 #endif
     for (; i < n; ++i)
       if (y[i] < RoughBase::reach()) add_one(s, a, step, i, nullptr);

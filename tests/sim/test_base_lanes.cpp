@@ -40,7 +40,7 @@ void check_law(bool capped_cap_matters) {
   sim::contact::Coefficients c;
   if (capped_cap_matters) c.mu = 0.05;  // slips often: the capped law's reset of u_t is exercised
   const Law law{c, 1e-4};
-  for (const std::size_t n : {8u, 13u, 37u}) {
+  for (const std::size_t n : {8u, 13u, 14u, 31u}) {  // last blocks: none, five disks one by one, six and seven masked
     sim::BaseTerm<Law> lanes(law, base, n), one(law, base, n);
     one.use_lanes(false);
     sim::State s;
