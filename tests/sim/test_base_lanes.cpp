@@ -2,7 +2,8 @@
 // lanes) gives every disk the bits the loop one disk at a time gives it: the
 // accelerations, the two history slots of each disk and the counters, for
 // every law, over states that put disks above, between and on the bumps, at
-// both candidates at once, just outside the box and with history to carry.
+// both candidates at once, just outside the box and far out of it, and with
+// history to carry.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -60,6 +61,9 @@ void check_law(bool capped_cap_matters) {
         if (r < 0.02) {
           s.x[i] = in(-0.05, L + 0.05);
           s.y[i] = in(0.2, 1.3);
+        } else if (r < 0.0225) {  // far out of the box (never in a run): the scalar fold of its glued index
+          s.x[i] = in(-3.0 * L, 4.0 * L);
+          s.y[i] = in(0.2, 1.0);
         } else if (r < 0.025) {
           s.x[i] = (std::floor(in(0.0, 20.0)) + 0.5) * base.spacing();  // a groove: both candidates
           s.y[i] = in(0.5, 0.9);
