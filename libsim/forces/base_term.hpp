@@ -3,6 +3,7 @@
 // index arithmetic (RoughBase). Only the moving disk feels the force; the glued
 // disk has zero velocity and spin.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <vector>
 
@@ -167,7 +168,10 @@ class BaseTerm final : public ForceTerm {
     const Mask8 live = first_lanes(disks);  // the last block may hold fewer than eight disks
     const Lanes8 y = Lanes8::load(s.y.data() + i, live);
     const Mask8 below = live & (y < RoughBase::reach());
-    if (!any(below)) return;
+    if (count(below) <= kFewBelow) {  // a dilute flow's block: its few disks near the base one by one
+      for (unsigned m = below.m; m != 0; m &= m - 1) add_one(s, a, step, i + std::countr_zero(m), nullptr);
+      return;
+    }
     const Lanes8 x = Lanes8::load(s.x.data() + i, live);
     const Lanes8 k0d = floor(x * inv_spacing_);  // as add_one: by a product, the floor as a double
     const Lanes8 ry = -y;
@@ -281,6 +285,13 @@ class BaseTerm final : public ForceTerm {
   }
 #endif
 
+#if GRANFLOW_LANES8
+  // A block with at most this many disks below the bumps' tops takes them one
+  // by one: in a dilute flow stepped whole most blocks hold one such disk or
+  // none, and evaluating eight lanes for one disk cost fig2 stepped 10%
+  // (measured with 1 to 4: 1 was the fastest for fig2 and the dense flow).
+  static constexpr int kFewBelow = 1;
+#endif
   Law law_;
   RoughBase base_;
   bool lanes_ = true;
