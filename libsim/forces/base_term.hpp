@@ -157,7 +157,9 @@ class BaseTerm final : public ForceTerm {
   }
 
 #if GRANFLOW_LANES8
-  // add_one for disks i .. i+7, lane by lane the same operations: both
+  // add_one for the `disks` disks from i (eight, or six or seven at the end;
+  // a block with at most kFewBelow of them below the bumps' tops calls
+  // add_one itself), lane by lane the same operations: both
   // candidates evaluated in every lane and what does not touch dropped by
   // selects; each disk's two history slots read and written as the scalar
   // code does (a slot of a candidate that does not touch is cleared, the
