@@ -44,8 +44,8 @@ struct Lanes8 {
   void store(double* p) const { _mm512_storeu_pd(p, v); }
   // The lanes of `live` read from p (the others 0, their memory not touched:
   // a block at the end of the arrays); stored where `where` is set.
-  static Lanes8 load(const double* p, struct Mask8 live);
-  void store(double* p, struct Mask8 where) const;
+  static Lanes8 load(const double* p, Mask8 live);
+  void store(double* p, Mask8 where) const;
 };
 inline Lanes8 Lanes8::load(const double* p, Mask8 live) { return _mm512_maskz_loadu_pd(live.m, p); }
 inline void Lanes8::store(double* p, Mask8 where) const { _mm512_mask_storeu_pd(p, where.m, v); }

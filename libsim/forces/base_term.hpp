@@ -44,10 +44,9 @@ class BaseTerm final : public ForceTerm {
 
   // Every disk: eight at a time where the CPU has the lanes (a dense flow,
   // stepped whole, has most of its disks below the bumps' tops, and one at a
-  // time its base contacts were half of its time), a last block of six or
-  // seven masked; else one by one. Most disks of a dilute flow are in flight: one height
-  // test per eight disks (per disk one by one), the contact work only below
-  // the bumps' tops.
+  // time its base contacts were half of its time), else one by one. Most
+  // disks of a dilute flow are in flight: one height test per eight disks
+  // (per disk one by one), the contact work only below the bumps' tops.
   void add(const State& s, Accel& a, std::int64_t step) override {
     const double* __restrict y = s.y.data();
     std::size_t i = 0;
@@ -170,10 +169,7 @@ class BaseTerm final : public ForceTerm {
     const Mask8 live = first_lanes(disks);  // the last block may hold fewer than eight disks
     const Lanes8 y = Lanes8::load(s.y.data() + i, live);
     const Mask8 below = live & (y < RoughBase::reach());
-    if (count(below) <= kFewBelow) {  // a dilute flow's block: its few disks near the base one by one
-      for (unsigned m = below.m; m != 0; m &= m - 1) add_one(s, a, step, i + std::countr_zero(m), nullptr);
-      return;
-    }
+    if (count(below) <= kFewBelow) return one_by_one(s, a, step, i, below);  // a dilute flow's block
     const Lanes8 x = Lanes8::load(s.x.data() + i, live);
     const Lanes8 k0d = floor(x * inv_spacing_);  // as add_one: by a product, the floor as a double
     const Lanes8 ry = -y;
@@ -202,11 +198,7 @@ class BaseTerm final : public ForceTerm {
       const __mmask8 far = _mm512_cmplt_epi64_mask(k0, _mm512_sub_epi64(_mm512_setzero_si512(), n_s)) |
                            _mm512_cmpge_epi64_mask(_mm512_add_epi64(k0, _mm512_set1_epi64(1)),
                                                    _mm512_add_epi64(n_s, n_s));
-      if (far & touched.m) {
-        for (std::size_t l = 0; l < disks; ++l)
-          if (s.y[i + l] < RoughBase::reach()) add_one(s, a, step, i + l, nullptr);
-        return;
-      }
+      if (far & touched.m) return one_by_one(s, a, step, i, below);
       for (int c = 0; c < 2; ++c) {
         __m512i k = _mm512_add_epi64(k0, _mm512_set1_epi64(c));
         k = _mm512_mask_add_epi64(k, _mm512_cmplt_epi64_mask(k, _mm512_setzero_si512()), k, n_s);
@@ -288,6 +280,10 @@ class BaseTerm final : public ForceTerm {
 #endif
 
 #if GRANFLOW_LANES8
+  // The block's disks of `which` (those below the bumps' tops) as add() one by one would take them.
+  void one_by_one(const State& s, Accel& a, std::int64_t step, std::size_t i, Mask8 which) {
+    for (unsigned m = which.m; m != 0; m &= m - 1) add_one(s, a, step, i + std::countr_zero(m), nullptr);
+  }
   // A block with at most this many disks below the bumps' tops takes them one
   // by one: in a dilute flow stepped whole most blocks hold one such disk or
   // none, and evaluating eight lanes for one disk cost fig2 stepped 10%
