@@ -217,20 +217,22 @@ void PairList::build(const State& s) {
     owner[e] = i;
   }
 
-  if (!stores_.empty()) {
-    // Which old entry each new one continues (both lists sorted by j in each row).
-    from_.assign(neighbour.size(), -1);
-    if (row_start_.size() == n + 1) {
-      for (std::size_t i = 0; i < n; ++i) {
-        std::uint32_t eo = row_start_[i], eo_end = row_start_[i + 1];
-        for (std::uint32_t e = row_start[i]; e < row_start[i + 1]; ++e) {
-          while (eo < eo_end && neighbour_[eo] < neighbour[e]) ++eo;
-          if (eo < eo_end && neighbour_[eo] == neighbour[e]) from_[e] = eo;
-        }
-      }
+  // Which old entry each new one continues: one merge of the two lists, both
+  // in (i, j) order. Most pairs carry on from one build to the next, so the
+  // merge's compares mostly find equal keys and its branches are predicted,
+  // where a merge row by row branched on every row's length.
+  from_.assign(found, -1);
+  if (row_start_.size() == n + 1 && owner_.size() == neighbour_.size()) {
+    const auto key = [](std::uint32_t i, std::uint32_t j) { return (std::uint64_t{i} << 32) | j; };
+    const std::size_t old_n = neighbour_.size();
+    std::size_t eo = 0;
+    for (std::size_t e = 0; e < found; ++e) {
+      const std::uint64_t k = key(owner[e], neighbour[e]);
+      while (eo < old_n && key(owner_[eo], neighbour_[eo]) < k) ++eo;
+      if (eo < old_n && key(owner_[eo], neighbour_[eo]) == k) from_[e] = static_cast<std::int64_t>(eo);
     }
-    for (PairStore* store : stores_) store->carry(from_);
   }
+  for (PairStore* store : stores_) store->carry(from_);
   row_start_.swap(row_start);
   neighbour_.swap(neighbour);
   owner_.swap(owner);

@@ -51,6 +51,9 @@ class PairList {
   const std::vector<std::uint32_t>& neighbour() const { return neighbour_; }
   const std::vector<std::uint32_t>& owner() const { return owner_; }  // i of each entry
   std::size_t stores() const { return stores_.size(); }
+  // Of the last build: the entry of the list before it that each entry
+  // continues, -1 for a pair new to the list (every pair, if there was none).
+  const std::vector<std::int64_t>& continued_from() const { return from_; }
   std::int64_t builds() const { return builds_; }
   double L() const { return L_; }
   double skin() const { return skin_; }
@@ -128,7 +131,7 @@ class PairList {
   std::uint64_t version_ = 0;
   std::vector<std::uint32_t> row_start_, neighbour_, owner_;
   std::vector<PairStore*> stores_;
-  std::vector<std::int64_t> from_;  // scratch: what build() tells the stores
+  std::vector<std::int64_t> from_;  // what build() tells the stores
   std::vector<double> x_ref_, y_ref_;
   // The references by column (for_each_ref_near): those of the last build
   // in its own columns (column_start_, slots_), and those moved since

@@ -162,24 +162,27 @@ void FreeFlight::rebuild_adjacency() {
   // The list holds each pair once, under the smaller index; the schedule needs
   // every disk's neighbours on both sides.
   const std::size_t n = state_->size();
-  const auto& row = list_->row_start();
-  const auto& nbr = list_->neighbour();
+  // Each disk's row comes out in increasing index: the owners below it (met
+  // in the list's order), then its own row. One loop over the entries, not
+  // one per row: rows hold a few entries each, and a loop per row branched
+  // on every row's length.
+  const std::size_t pairs = list_->neighbour().size();
+  const std::uint32_t* __restrict nbr = list_->neighbour().data();
+  const std::uint32_t* __restrict own = list_->owner().data();
   adj_start_.assign(n + 1, 0);
   guard_.assign(n, Guard{});  // new neighbours
-  if (row.size() != n + 1) return;
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
-      ++adj_start_[i + 1];
-      ++adj_start_[nbr[e] + 1];
-    }
+  if (list_->row_start().size() != n + 1 || list_->owner().size() != pairs) return;
+  for (std::size_t e = 0; e < pairs; ++e) {
+    ++adj_start_[own[e] + 1];
+    ++adj_start_[nbr[e] + 1];
+  }
   for (std::size_t i = 0; i < n; ++i) adj_start_[i + 1] += adj_start_[i];
   adj_.resize(adj_start_[n]);
   scratch_.assign(adj_start_.begin(), adj_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
-      adj_[scratch_[i]++] = nbr[e];
-      adj_[scratch_[nbr[e]]++] = static_cast<std::uint32_t>(i);
-    }
+  for (std::size_t e = 0; e < pairs; ++e) {
+    adj_[scratch_[own[e]]++] = nbr[e];
+    adj_[scratch_[nbr[e]]++] = own[e];
+  }
   list_builds_seen_ = list_->builds();
 }
 
@@ -253,43 +256,42 @@ void FreeFlight::rebuild_list(std::int64_t s) {
   set_frame(ux / n, uy / n, s);
   list_->build(view);
   ++counters_.list_builds;
-  old_adj_start_.swap(adj_start_);
-  old_adj_.swap(adj_);
   rebuild_adjacency();
   // Every free disk's wake afresh: its own limits are kept, the list's is new,
   // and of its pairs only those new to the list are solved (a pair limit
   // depends on the two parabolas alone, so the others in pair_wake_ hold).
   // The queue is refilled after the pass: one event per free disk, at its new wake.
   blocked_.assign(free_.size(), 0);
-  const bool had = old_adj_start_.size() == adj_start_.size();
-  for (std::size_t i = 0; i < free_.size(); ++i) {
-    if (!free_[i]) continue;
-    wake_[i] = kNever;
-    // Pass 1 for i: its neighbours new to the list (both lists are sorted).
-    std::uint32_t o = had ? old_adj_start_[i] : 0;
-    const std::uint32_t o_end = had ? old_adj_start_[i + 1] : 0;
-    const double speed = std::sqrt(view.vx[i] * view.vx[i] + view.vy[i] * view.vy[i]);
-    for (std::uint32_t e = adj_start_[i]; e < adj_start_[i + 1]; ++e) {
-      const std::uint32_t j = adj_[e];
-      while (o < o_end && old_adj_[o] < j) ++o;
-      if (o < o_end && old_adj_[o] == j) continue;  // listed before: guarded or limited already
-      if (free_[j] && j < i) continue;              // solved in j's pass
-      const double rx = wrap_dx(view.x[j] - view.x[i], setup_.L), ry = view.y[j] - view.y[i];
-      const std::int64_t k = pair_steps(rx, ry, view.vx[j] - view.vx[i], view.vy[j] - view.vy[i]);
-      const std::int64_t w = k >= kNever ? kNever : s + k;
-      if (!free_[j]) {  // as a try: an active disk close by blocks, unless it can fly now too
-        const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
-        if (gap >= 2.0 * margin(j, speed)) continue;
-        if (!can_try(j, s)) {
-          blocked_[i] = 1;
-          continue;
-        }
-        pair_wake_[i] = std::min(pair_wake_[i], w);
+  for (std::size_t i = 0; i < free_.size(); ++i)
+    if (free_[i]) wake_[i] = kNever;
+  // Pass 1: the pairs new to the list with a free disk i in them. A pair of
+  // free disks is solved once, from the lower index; a pair with an active
+  // disk j is looked at as a try would: j close by blocks i, unless j can fly
+  // now too. Each pair's outcome is a min or a mark, so their order is free.
+  const auto& from = list_->continued_from();
+  const std::uint32_t* own = list_->owner().data();
+  const std::uint32_t* nbr = list_->neighbour().data();
+  for (std::size_t e = 0; e < from.size(); ++e) {
+    if (from[e] >= 0) continue;  // listed before: guarded or limited already
+    const std::uint32_t lo = own[e], hi = nbr[e];
+    if (!free_[lo] && !free_[hi]) continue;
+    const std::uint32_t i = free_[lo] ? lo : hi, j = free_[lo] ? hi : lo;
+    const double rx = wrap_dx(view.x[j] - view.x[i], setup_.L), ry = view.y[j] - view.y[i];
+    const std::int64_t k = pair_steps(rx, ry, view.vx[j] - view.vx[i], view.vy[j] - view.vy[i]);
+    const std::int64_t w = k >= kNever ? kNever : s + k;
+    if (!free_[j]) {
+      const double speed = std::sqrt(view.vx[i] * view.vx[i] + view.vy[i] * view.vy[i]);
+      const double gap = std::sqrt(rx * rx + ry * ry) - kDiameter;
+      if (gap >= 2.0 * margin(j, speed)) continue;
+      if (!can_try(j, s)) {
+        blocked_[i] = 1;
         continue;
       }
       pair_wake_[i] = std::min(pair_wake_[i], w);
-      pair_wake_[j] = std::min(pair_wake_[j], w);
+      continue;
     }
+    pair_wake_[i] = std::min(pair_wake_[i], w);
+    pair_wake_[j] = std::min(pair_wake_[j], w);
   }
   // Pass 2: each free disk's wake, the same precedence of causes as a try.
   defer_queue_ = true;

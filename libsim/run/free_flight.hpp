@@ -345,9 +345,8 @@ class FreeFlight {
   void queue_event(std::int64_t step, std::size_t i);  // a push, counted
   void refill_queue();                                 // a refill, counted
   std::vector<std::uint32_t> scratch_;
-  // rebuild_list's scratch: the neighbour table before the build, the free
-  // disks an active one blocks, the view of every disk at the step.
-  std::vector<std::uint32_t> old_adj_start_, old_adj_;
+  // rebuild_list's scratch: the free disks an active one blocks, the view of
+  // every disk at the step.
   std::vector<std::uint8_t> blocked_;
   State view_;
   std::int64_t pair_k_ = kNever;  // horizon's least pair limit (steps)
