@@ -41,6 +41,9 @@ class PairList {
   // are not those of the last build): then an unlisted pair might touch.
   bool needs_rebuild(const State& s) const;
   void build(const State& s);
+  // For tests: the pairs found one candidate at a time even where the lanes
+  // are (the two give the same list; a test compares them).
+  void use_lanes(bool on) { lanes_ = on; }
   // Counts every change of the pairs or the references (a build, a moved
   // reference, arrays handed out for a restore): what is derived from them
   // (ClosePairs) is stale when it differs.
@@ -121,7 +124,7 @@ class PairList {
   // search reads one array.
   struct Slot {
     double x, y;
-    std::uint32_t i;
+    std::uint32_t i, c;  // the disk, its column
   };
 
  private:
@@ -145,11 +148,23 @@ class PairList {
   std::vector<std::uint32_t> moved_column_;
   int column_of(double x) const;  // of a position, folded into [0, L)
   void sort_into_columns(const std::vector<double>& x, const std::vector<double>& y);
+  // The pairs within the cutoff into pairs_ (their count returned), from the
+  // sorted slots: one candidate at a time, or (C >= 3) eight at a time where
+  // the CPU has the lanes, the same pairs.
+  std::size_t find_pairs_scalar();
+  std::size_t find_pairs_by_columns();
+  // slots_, grouped by column, sorted in place if that moves few slots; false
+  // if not done (slots_ then still grouped by column).
+  bool sorted_by_insertion();
   void index_refs();
   // Scratch kept between builds so a rebuild allocates nothing once warm.
   std::vector<std::uint32_t> column_start_, column_of_, fill_;
   std::vector<std::uint32_t> spare_row_start_, spare_neighbour_, spare_owner_;
   std::vector<Slot> slots_;  // the disks column by column, each column by height
+  std::vector<Slot> last_slots_;  // the last sort's, read for its order
+  std::vector<double> sx_, sy_;  // the same, as arrays for the lanes
+  bool lanes_ = true;
+  std::vector<std::uint32_t> si_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;  // (i, j), i < j, as found
   std::vector<std::pair<std::uint32_t, std::uint32_t>> by_j_;   // the same, by j
 };

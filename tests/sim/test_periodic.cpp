@@ -312,6 +312,67 @@ TEST(Crossings, NetCountEqualsNetDisplacementInAFlowingRun) {
 // rebuild, which old entry a new one continues. A pair that stays listed keeps
 // its u_t and last touch, a pair that leaves takes them nowhere, and a new pair
 // starts untouched.
+// A list rebuilt along a moving flow (its sort starting from the last
+// build's order, its pairs found eight candidates at a time where the CPU
+// has the lanes) is the list a fresh one builds one candidate at a time, and
+// brute force's pairs: build after build, with each surviving pair's history
+// carried to its new entry and none to a new pair. The flow drifts across
+// x = L, a crowd holds columns of far more than eight disks in reach (runs
+// longer than a block), and one build reshuffles every disk (the sort then
+// starts afresh).
+TEST(PairList, ARebuildAlongAFlowIsTheListBuiltAfresh) {
+  const double L = 40.08, skin = 1.0;
+  sim::State s = disks(600, 21, [&](std::size_t i, sim::Random& rng, double& x, double& y) {
+    const bool crowd = i % 3 == 0;
+    x = crowd ? 20.0 + 3.0 * rng.uniform() : L * rng.uniform();
+    y = crowd ? 1.0 + 4.0 * rng.uniform() : 1.0 + 30.0 * rng.uniform();
+  });
+  sim::PairList along(L, skin);
+  sim::PairHistory history;
+  along.attach(&history);
+  sim::Random rng(5);
+  const auto code = [](std::uint32_t i, std::uint32_t j) { return 1000.0 * i + j; };
+  std::size_t carried = 0, fresh_pairs = 0, longest_row = 0;
+  for (int b = 0; b < 30; ++b) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (b == 15) {
+        s.x[i] = L * rng.uniform();
+        s.y[i] = 1.0 + 30.0 * rng.uniform();
+        continue;
+      }
+      s.x[i] = std::fmod(s.x[i] + 0.7 + 0.8 * (rng.uniform() - 0.5), L);
+      s.y[i] = std::max(1.0, s.y[i] + 0.8 * (rng.uniform() - 0.5));
+    }
+    along.build(s);
+    sim::PairList fresh(L, skin);
+    fresh.use_lanes(false);
+    fresh.build(s);
+    ASSERT_EQ(along.row_start(), fresh.row_start()) << "build " << b;
+    ASSERT_EQ(along.neighbour(), fresh.neighbour()) << "build " << b;
+    ASSERT_EQ(along.owner(), fresh.owner()) << "build " << b;
+    ASSERT_EQ(listed_pairs(along), brute_force_pairs(s, L, 1.0 + skin)) << "build " << b;
+    for (std::size_t e = 0; e < along.neighbour().size(); ++e) {
+      const std::uint32_t i = along.owner()[e], j = along.neighbour()[e];
+      if (b > 0 && along.continued_from()[e] >= 0) {
+        ++carried;
+        ASSERT_EQ(history.u_t[e], code(i, j)) << "build " << b << ", pair " << i << "-" << j;
+        ASSERT_EQ(history.last[e], b - 1);
+      } else {
+        ++fresh_pairs;
+        ASSERT_EQ(history.u_t[e], 0.0);
+        ASSERT_EQ(history.last[e], -2);
+      }
+      history.u_t[e] = code(i, j);
+      history.last[e] = b;
+    }
+    for (std::size_t i = 0; i < s.size(); ++i)
+      longest_row = std::max<std::size_t>(longest_row, along.row_start()[i + 1] - along.row_start()[i]);
+  }
+  EXPECT_GT(carried, 10u * fresh_pairs / 100);  // most pairs carry on from build to build, some are new
+  EXPECT_GT(fresh_pairs, 1000u);
+  EXPECT_GT(longest_row, 16u);  // the crowd's runs span blocks
+}
+
 TEST(PairList, ARebuildCarriesEachSurvivingPairsHistoryToItsNewEntry) {
   const double L = 20.04, skin = 0.3;
   sim::State s;
