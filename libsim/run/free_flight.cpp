@@ -384,10 +384,12 @@ std::int64_t to_steps(double time, double dt) {
 }
 }  // namespace
 
-void FreeFlight::own_limit(std::size_t i, std::int64_t s) {
+void FreeFlight::own_limit(std::size_t i, std::int64_t s, double base_until) {
   // The disk's own limits, which no other disk changes: its half of the box
   // (crossings and wraps are found by stepping) and the base. Kept for its
   // flight, so a rebuild of the pair list recomputes only the pair limits.
+  // The base's is looked for up to base_until at most: the search ends at
+  // its limit (the same bound) or, past it, with none.
   const double dt = setup_.dt, g_x = setup_.g[0], g_y = setup_.g[1];
   double x, y, vx, vy;
   kinematics(i, s, x, y, vx, vy);
@@ -396,7 +398,7 @@ void FreeFlight::own_limit(std::size_t i, std::int64_t s) {
   double t = std::min(first_root(0.5 * g_x, vx, x - lo), first_root(-0.5 * g_x, -vx, hi - x));
   own_cause_[i] = WakeCause::half_box;
   if (setup_.base) {  // the first possible touch of a glued disk, looked for within the box limit
-    const double t_base = first_base_touch(x, y, vx, vy, g_x, g_y, setup_.base_spacing, dt, t);
+    const double t_base = first_base_touch(x, y, vx, vy, g_x, g_y, setup_.base_spacing, dt, std::min(t, base_until));
     if (t_base < t) {
       t = t_base;
       own_cause_[i] = WakeCause::base;
@@ -469,14 +471,23 @@ std::int64_t FreeFlight::horizon(std::size_t i, std::int64_t s, bool& blocked) {
     }
   }
   pair_k_ = k_pairs;
-  if (!free_[i]) own_limit(i, s);  // a free disk keeps the one from its freeing
+  // The pair list's validity: a bound on the displacement from the build
+  // position relative to the list's frame (|e + w h + g h^2 / 2| with w the
+  // velocity relative to the frame).
+  const std::int64_t k_list = listed ? list_steps(i, x, y, vx, vy, s) : kNever;
+  if (!free_[i]) {  // a free disk keeps the one from its freeing
+    // A try that its pairs or the list already make short fails whatever its
+    // own limits; of those it needs only whether they end the flight at once
+    // (then the try is blocked), that is within a step: the base is looked
+    // for up to two. The base's search (conservative advancement, up to 48
+    // passes) was the costliest part of such a try. An active disk's own
+    // limits are read only by its try, so the short look leaves nothing stale.
+    const bool fails = std::min(k_list, k_pairs) < kMinHorizon;
+    own_limit(i, s, fails ? 2.0 * setup_.dt : std::numeric_limits<double>::infinity());
+  }
   cause_ = own_cause_[i];
   std::int64_t k = own_wake_[i] >= kNever ? kNever : own_wake_[i] - s;
   if (listed) {
-    // The pair list's validity: a bound on the displacement from the build
-    // position relative to the list's frame (|e + w h + g h^2 / 2| with w the
-    // velocity relative to the frame).
-    const std::int64_t k_list = list_steps(i, x, y, vx, vy, s);
     if (k_list < k) {
       k = k_list;
       cause_ = WakeCause::list;

@@ -225,8 +225,9 @@ class FreeFlight {
   void take_plan(std::size_t i, std::int64_t s, std::int64_t w, bool queued);
   // A pair limit w (a step) for free disk j: into its pairs' least and its wake.
   void limit_pair(std::size_t j, std::int64_t w);
-  // Disk i's own limit (own_wake_, own_cause_) flying from its state at step s.
-  void own_limit(std::size_t i, std::int64_t s);
+  // Disk i's own limit (own_wake_, own_cause_) flying from its state at step
+  // s, the base's looked for up to the time base_until.
+  void own_limit(std::size_t i, std::int64_t s, double base_until = std::numeric_limits<double>::infinity());
   // Disk i is active, touched nothing this step, is due a try and flies freely.
   bool can_try(std::size_t i, std::int64_t s) const;
   // Frees disk i (can_try(i, s) holds) if nothing can reach it for kMinHorizon steps.
