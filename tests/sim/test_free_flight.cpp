@@ -514,6 +514,33 @@ TEST(FlightBounds, FirstRootFallingIsFirstRootToTheBit) {
   EXPECT_DOUBLE_EQ(sim::first_root_falling(-1.0, 1.0, 2.0), 2.0);  // (2 - t)(1 + t)
 }
 
+// The base's search looked for up to a time (a try the pairs already make
+// short asks it only up to two steps) finds the touch the search without a
+// limit finds, to the bit, wherever that comes before the limit, and none
+// (infinity) wherever it does not: the limit only ends the search.
+TEST(FlightBounds, TheBaseTouchLookedForUpToATimeIsTheSameTouchOrNone) {
+  sim::Random rng(13);
+  const double dt = 1e-4, g_x = 0.35, g_y = -std::sqrt(1.0 - 0.35 * 0.35), spacing = 1.002;
+  int before = 0, after = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double x = 10.0 * rng.uniform(), vx = 6.0 * rng.uniform() - 2.0, vy = 4.0 * rng.uniform() - 2.0;
+    const double y = 1.0 + 1e-6 + (trial % 4 == 0 ? 1e-4 : 1.5) * rng.uniform();
+    const double unlimited = sim::first_base_touch(x, y, vx, vy, g_x, g_y, spacing, dt, 1e9);
+    for (const double cap : {2.0 * dt, 50.0 * dt, 0.3}) {
+      const double limited = sim::first_base_touch(x, y, vx, vy, g_x, g_y, spacing, dt, cap);
+      if (unlimited < cap) {
+        ++before;
+        ASSERT_EQ(limited, unlimited) << trial << " cap " << cap;
+      } else {
+        ++after;
+        ASSERT_EQ(limited, std::numeric_limits<double>::infinity()) << trial << " cap " << cap;
+      }
+    }
+  }
+  EXPECT_GT(before, 1000);  // both sides of the limit are met often
+  EXPECT_GT(after, 1000);
+}
+
 // The base bound is never late: over random flights near the base (hops,
 // grazing runs between bumps, fast skims, bumps far apart), the predicted
 // touch is never after the first marched touch, and it is tight: for most
