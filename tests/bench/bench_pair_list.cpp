@@ -70,3 +70,32 @@ BENCHMARK(Fig4Steps)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 BENCHMARK_MAIN();
+
+// Rebuilds along a run, as the schedule makes them: the fig4 scene's disks at
+// sixteen moments 0.05 time units apart (about a rebuild's interval in the
+// clustered flow), built in turn with the history attached, so each build
+// starts from another build's order and carries another list's pairs, where
+// PairListBuildFig4 rebuilds one state over and over.
+void PairListRebuildAlongFig4(benchmark::State& st) {
+  sim::Run run(sim::parse_scene_text("", "fig4", std::vector<std::string>{"scene.n_s=1000", "scene.n=1000", "numerics.free_flight=step"}));
+  run.advance(20000);
+  std::vector<sim::State> states;
+  for (int k = 0; k < 16; ++k) {
+    states.push_back(run.state());
+    run.advance(500);
+  }
+  sim::PairHistory history;
+  sim::PairList list(run.scene().L(), 1.0);
+  list.attach(&history);
+  std::size_t k = 0, pairs = 0;
+  for (auto _ : st) {
+    list.build(states[k]);
+    pairs += list.neighbour().size();
+    k = (k + 1) % states.size();
+    benchmark::DoNotOptimize(list.neighbour().data());
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * states[0].size()));
+  st.counters["pairs_per_disk"] =
+      static_cast<double>(pairs) / static_cast<double>(st.iterations()) / static_cast<double>(states[0].size());
+}
+BENCHMARK(PairListRebuildAlongFig4);
