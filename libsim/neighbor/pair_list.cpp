@@ -250,7 +250,7 @@ std::size_t PairList::find_pairs_by_columns() {
   std::size_t m = 0;
   // The lanes of slots k .. k+7 below `end`.
   const auto below = [&](std::uint32_t k, std::uint32_t end) -> __mmask8 {
-    return k >= end ? 0 : static_cast<__mmask8>(end - k >= 8 ? 0xff : (1u << (end - k)) - 1u);
+    return k >= end ? 0 : first_lanes(std::min<std::size_t>(end - k, 8)).m;
   };
   // The candidates `cand` of slots kb .. kb+7 against the disk (xa, ya, ia): those in reach, as (lo, hi).
   const auto emit = [&](__m512d xa, __m512d ya, __m512i ia, std::uint32_t kb, __mmask8 cand) {

@@ -162,9 +162,9 @@ class PairList {
   std::vector<std::uint32_t> spare_row_start_, spare_neighbour_, spare_owner_;
   std::vector<Slot> slots_;  // the disks column by column, each column by height
   std::vector<Slot> last_slots_;  // the last sort's, read for its order
-  std::vector<double> sx_, sy_;  // the same, as arrays for the lanes
-  bool lanes_ = true;
+  std::vector<double> sx_, sy_;   // slots_ as arrays, for the lanes
   std::vector<std::uint32_t> si_;
+  bool lanes_ = true;  // find_pairs_by_columns where C >= 3 (use_lanes)
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs_;  // (i, j), i < j, as found
   std::vector<std::pair<std::uint32_t, std::uint32_t>> by_j_;   // the same, by j
 };
