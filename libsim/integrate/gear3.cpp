@@ -42,22 +42,29 @@ void Gear3::start() {
 // One disk's predictor and corrector on one channel: the one body every loop
 // below calls, so a disk gets the same bits whichever loop steps it.
 namespace {
+[[gnu::always_inline]] inline void predict_values(double& q, double& v, double& a, double j, double dt, double h2,
+                                                  double h3) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
+  q += dt * v + h2 * a + h3 * j;
+  v += dt * a + h2 * j;
+  a += dt * j;
+}
+[[gnu::always_inline]] inline void correct_values(double& q, double& v, double& a, double& j, double a_new, double kq,
+                                                  double kv, double kj) {  // FLOPS: 7
+  const double da = a_new - a;
+  q += kq * da;
+  v += kv * da;
+  a = a_new;
+  j += kj * da;
+}
 [[gnu::always_inline]] inline void predict_at(std::size_t i, double* __restrict q, double* __restrict v,
                                               double* __restrict a, const double* __restrict j, double dt, double h2,
-                                              double h3) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
-  q[i] += dt * v[i] + h2 * a[i] + h3 * j[i];
-  v[i] += dt * a[i] + h2 * j[i];
-  a[i] += dt * j[i];
+                                              double h3) {
+  predict_values(q[i], v[i], a[i], j[i], dt, h2, h3);
 }
 [[gnu::always_inline]] inline void correct_at(std::size_t i, double* __restrict q, double* __restrict v,
                                               double* __restrict a, double* __restrict j,
-                                              const double* __restrict a_new, double kq, double kv,
-                                              double kj) {  // FLOPS: 7
-  const double da = a_new[i] - a[i];
-  q[i] += kq * da;
-  v[i] += kv * da;
-  a[i] = a_new[i];
-  j[i] += kj * da;
+                                              const double* __restrict a_new, double kq, double kv, double kj) {
+  correct_values(q[i], v[i], a[i], j[i], a_new[i], kq, kv, kj);
 }
 // Every disk of one channel. GCC 12 honours __restrict on the parameters of a
 // function that is not inlined, so these loops vectorise without the runtime
@@ -72,6 +79,29 @@ namespace {
                                    double* __restrict a, double* __restrict j, const double* __restrict a_new,
                                    double kq, double kv, double kj) {
   for (std::size_t i = 0; i < n; ++i) correct_at(i, q, v, a, j, a_new, kq, kv, kj);
+}
+// One step's corrector and the next step's predictor on one channel, with
+// the wrap in between on channel x (Wrap; the corrected x to x_corrected):
+// the loads and stores of one pass instead of three.
+template <bool Wrap>
+[[gnu::noinline]] void correct_predict_all(std::size_t n, double* __restrict q, double* __restrict v,
+                                           double* __restrict a, double* __restrict j,
+                                           const double* __restrict a_new, double kq, double kv, double kj,
+                                           double dt, double h2, double h3, double L,
+                                           double* __restrict x_corrected) {
+  for (std::size_t i = 0; i < n; ++i) {
+    double qi = q[i], vi = v[i], ai = a[i], ji = j[i];
+    correct_values(qi, vi, ai, ji, a_new[i], kq, kv, kj);
+    if constexpr (Wrap) {
+      qi = into_box(qi, L);
+      x_corrected[i] = qi;
+    }
+    predict_values(qi, vi, ai, ji, dt, h2, h3);
+    q[i] = qi;
+    v[i] = vi;
+    a[i] = ai;
+    j[i] = ji;
+  }
 }
 // f(NC) with NC the channel count as a constant (2: x, y; 3: and the angle),
 // or 0 for any other count, which the listed loops then read at run time.
@@ -129,6 +159,19 @@ void Gear3::correct(double dt, const DiskRange& disks) {
   }
   const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
   for (const Arrays& m : arrays_) correct_all(disks.count, m.q, m.v, m.a, m.j, m.a_new, kq, kv, kj);
+}
+
+void Gear3::correct_wrap_predict(double dt, double L, double* x_corrected) {
+  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
+  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
+  const std::size_t n = a_.empty() ? 0 : a_[0].size();
+  for (std::size_t c = 0; c < arrays_.size(); ++c) {
+    const Arrays& m = arrays_[c];
+    if (c == 0)
+      correct_predict_all<true>(n, m.q, m.v, m.a, m.j, m.a_new, kq, kv, kj, dt, h2, h3, L, x_corrected);
+    else
+      correct_predict_all<false>(n, m.q, m.v, m.a, m.j, m.a_new, kq, kv, kj, dt, h2, h3, L, nullptr);
+  }
 }
 
 bool Gear3::in_free_flight(std::size_t i, std::span<const double> g, double dt) const {

@@ -8,6 +8,8 @@ class Gear3 final : public Integrator {
   std::string_view name() const override { return "gear3"; }
   int nominal_order() const override { return 3; }
   GRANFLOW_INTEGRATOR_OVERRIDES;
+  bool fuses_steps() const override { return true; }
+  void correct_wrap_predict(double dt, double L, double* x_corrected) override;
 
  private:
   std::vector<std::vector<double>> a_, j_;  // per channel: acceleration and its rate

@@ -45,6 +45,14 @@ class Integrator {
   // Per disk the arithmetic is that of the all-disk calls.
   virtual void predict(double dt, const DiskRange& disks) = 0;
   virtual void correct(double dt, const DiskRange& disks) = 0;
+  // Optional: correct() of one step, x (channel 0) put back into [0, L)
+  // (into_box), and predict() of the next step, in one pass over every disk:
+  // half the loads and stores of the three passes, and per disk the same
+  // arithmetic, so the same bits. The corrected, wrapped x is written to
+  // x_corrected (the arrays then hold the predicted state). An integrator
+  // without the pass keeps fuses_steps() false and is never asked.
+  virtual bool fuses_steps() const { return false; }
+  virtual void correct_wrap_predict(double /*dt*/, double /*L*/, double* /*x_corrected*/) {}
   // True when disk i's own integrator state is that of free flight under the
   // constant accelerations g (one per channel), up to round-off: its
   // acceleration is g and what its higher derivatives would add to it over a

@@ -131,6 +131,8 @@ class FreeFlight {
   std::size_t free_count() const { return n_free_; }
   // Inside a dense window at step s: every disk active, no try looked at.
   bool in_dense_window(std::int64_t s) const { return s < tries_from_ && n_free_ == 0; }
+  // The first step after the dense window (tries are looked at again there).
+  std::int64_t dense_window_end() const { return tries_from_; }
   const std::uint8_t* is_active() const { return is_active_.data(); }
   std::uint8_t* touched() { return touched_.data(); }
   bool is_free(std::size_t i) const { return free_[i] != 0; }

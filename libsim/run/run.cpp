@@ -52,6 +52,7 @@ Run::Run(const Scene& scene, DtPolicy dt_policy) : scene_(scene) {
   crossings_.x_f = scene_.flux_plane();
   crossings_.L = scene_.L();
   x_prev_.resize(n);
+  x_corrected_.resize(n);
 }
 
 std::vector<Channel> Run::channels() {
@@ -93,6 +94,7 @@ void Run::rebind_after_restore() {
   own = composition_.integrator->own_arrays();
   for (std::size_t k = 0; k < own.size(); ++k) *own[k].second = saved[k];
   x_prev_.resize(n);
+  x_corrected_.resize(n);
   if (jump_) flight_.restore();
   view_step_ = -1;
 }
@@ -150,7 +152,11 @@ void Run::step_to(std::int64_t limit) {
   // steps up to it are taken here, in either mode: a step of a few disks, or
   // of a small box stepped whole, costs little more than the loop's own
   // bookkeeping (the next multiple of each interval) did.
-  do jump_ ? step_active(limit) : step_all();
+  if (!jump_) {
+    if (state_.step < limit) step_all_until(limit, [](std::int64_t) {});
+    return;
+  }
+  do step_active(limit);
   while (state_.step < limit);
 }
 
@@ -161,30 +167,78 @@ void Run::step() {
 
 void Run::step_all() {
   const std::int64_t next = state_.step + 1;
-  const double dt = scene_.dt, L = scene_.L();
+  const double dt = scene_.dt;
   x_prev_ = state_.x;
   composition_.integrator->predict(dt);
   compute_forces(next);
   composition_.integrator->correct(dt);
   state_.step = next;
+  wrap_and_cross(next);
+}
+
+template <class Between>
+void Run::step_all_until(std::int64_t last, Between&& between) {
+  Integrator& integrator = *composition_.integrator;
+  if (last - state_.step < 2 || !integrator.fuses_steps()) {
+    while (state_.step < last) {
+      step_all();
+      between(state_.step);
+    }
+    return;
+  }
+  // The steps before the last one: forces at the predicted state, then that
+  // step corrected and the next predicted in one pass. The same operations
+  // on the same values as step_all's, in another order across disks only.
+  const double dt = scene_.dt, L = scene_.L();
+  x_prev_ = state_.x;
+  integrator.predict(dt);
+  for (;;) {
+    const std::int64_t next = state_.step + 1;
+    compute_forces(next);
+    state_.step = next;
+    if (next == last) {
+      integrator.correct(dt);
+      wrap_and_cross(next);
+      between(next);
+      return;
+    }
+    integrator.correct_wrap_predict(dt, L, x_corrected_.data());
+    cross(x_corrected_, next);
+    x_prev_.swap(x_corrected_);
+    between(next);
+  }
+}
+
+void Run::wrap_and_cross(std::int64_t step) {
   // x back into [0, L), noting whether any disk changed side of x_f (crossed
   // it, or wrapped at 0 / L): without the call inside, GCC vectorises the
   // pass. The crossings themselves, rare, in a second pass in index order.
   double* __restrict x = state_.x.data();
   const double* __restrict x_prev = x_prev_.data();
-  const double x_f = crossings_.x_f;
+  const double x_f = crossings_.x_f, L = scene_.L();
   const std::size_t n = state_.size();
   unsigned changed_side = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    double xi = x[i];
-    xi += xi < 0.0 ? L : 0.0;
-    xi -= xi >= L ? L : 0.0;
+    const double xi = into_box(x[i], L);
     x[i] = xi;
     changed_side |= (x_prev[i] < x_f) != (xi < x_f);
   }
-  if (changed_side)
-    for (std::size_t i = 0; i < n; ++i)
-      if ((x_prev[i] < x_f) != (x[i] < x_f)) crossings_.check_move(i, x_prev[i], x[i], next, dt);
+  if (changed_side) report_crossings(x, step);
+}
+
+void Run::cross(const std::vector<double>& x_now, std::int64_t step) {
+  const double* __restrict x = x_now.data();
+  const double* __restrict x_prev = x_prev_.data();
+  const double x_f = crossings_.x_f;
+  unsigned changed_side = 0;
+  for (std::size_t i = 0, n = state_.size(); i < n; ++i) changed_side |= (x_prev[i] < x_f) != (x[i] < x_f);
+  if (changed_side) report_crossings(x, step);
+}
+
+void Run::report_crossings(const double* x, std::int64_t step) {
+  const double x_f = crossings_.x_f;
+  for (std::size_t i = 0, n = state_.size(); i < n; ++i)
+    if ((x_prev_[i] < x_f) != (x[i] < x_f)) crossings_.check_move(i, x_prev_[i], x[i], step, scene_.dt);
 }
 
 std::int64_t Run::mark_touched() {
@@ -217,24 +271,30 @@ void Run::step_active(std::int64_t limit) {
   if (flight_.free_count() == 0) {
     // Every disk active (a dense pile, a dense window, the start of a run):
     // the all-disk step, whose loops vectorise.
-    step_all();
     auto& c = flight_.counters();
-    ++c.active_steps;
     const auto n = static_cast<std::int64_t>(state_.size());
-    c.active_disk_steps += n;
-    if (flight_.in_dense_window(state_.step)) {
-      // No try is looked at before the window's end, so nothing reads which
-      // disks touched something: marking them (a wait on the sums just
-      // stored) cost 7% of a dense flow. The bench's contact share reads them
-      // on a sample of the window's steps.
-      c.window_disk_steps += n;
-      if (state_.step % window_contact_every_ == 0) {
-        c.window_sampled_disk_steps += n;
-        c.window_sampled_contact_disk_steps += mark_touched();
-      }
-      flight_.after_step(state_.step);
+    if (flight_.in_dense_window(state_.step + 1)) {
+      // A dense window's steps up to its end (or the limit) in one go. No try
+      // is looked at before the window's end, so nothing reads which disks
+      // touched something: marking them (a wait on the sums just stored) cost
+      // 7% of a dense flow. The bench's contact share reads them on a sample
+      // of the window's steps. Nor does after_step read positions there (no
+      // disk is free), so the steps may be fused (step_all_until).
+      step_all_until(std::min(limit, flight_.dense_window_end() - 1), [&](std::int64_t s) {
+        ++c.active_steps;
+        c.active_disk_steps += n;
+        c.window_disk_steps += n;
+        if (s % window_contact_every_ == 0) {
+          c.window_sampled_disk_steps += n;
+          c.window_sampled_contact_disk_steps += mark_touched();
+        }
+        flight_.after_step(s);
+      });
       return;
     }
+    step_all();
+    ++c.active_steps;
+    c.active_disk_steps += n;
     const std::int64_t in_contact = mark_touched();
     c.contact_disk_steps += in_contact;
     // Every disk touching something (a dense pile): nothing to free, nothing free to wake.
@@ -272,9 +332,7 @@ void Run::step_active(std::int64_t limit) {
   bool list_out = false;
   const double *y = state_.y.data(), *vx = state_.vx.data(), *vy = state_.vy.data();
   disks.for_each([&](std::size_t i) {
-    double xi = x[i];
-    xi += xi < 0.0 ? L : 0.0;
-    xi -= xi >= L ? L : 0.0;
+    const double xi = into_box(x[i], L);
     x[i] = xi;
     if ((x_prev_[i] < x_f) != (xi < x_f)) crossings_.check_move(i, x_prev_[i], xi, next, dt);
     in_contact += touched[i];

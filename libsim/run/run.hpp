@@ -106,6 +106,18 @@ class Run {
   // where no disk is active).
   void step_to(std::int64_t limit);
   void step_all();
+  // Every disk stepped up to step `last` (> the current step), calling
+  // between(s) after each step s. With an integrator that fuses steps
+  // (Integrator::correct_wrap_predict), between the first and the last of
+  // them the arrays hold the next step's predicted state: between() must
+  // read no position or velocity. The last step ends corrected, as step_all's.
+  template <class Between>
+  void step_all_until(std::int64_t last, Between&& between);
+  // step_all's x wrap and crossings test against x_prev_.
+  void wrap_and_cross(std::int64_t step);
+  // The crossings between x_prev_ and x_now (both wrapped, corrected x).
+  void cross(const std::vector<double>& x_now, std::int64_t step);
+  void report_crossings(const double* x_now, std::int64_t step);
   void step_active(std::int64_t limit);
   // Marks the disks whose forces are not gravity's alone (after an all-disk step); how many.
   std::int64_t mark_touched();
@@ -120,6 +132,7 @@ class Run {
   EnergySeries energy_;
   CrossingLog crossings_;
   std::vector<double> x_prev_;
+  std::vector<double> x_corrected_;  // a fused step's corrected x (step_all_until)
   bool jump_ = false;
   std::int64_t window_contact_every_ = kWindowContactEvery;
   FreeFlight flight_;

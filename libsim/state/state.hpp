@@ -36,4 +36,13 @@ struct Accel {
   }
 };
 
+// x put back into [0, L) after a step (a step moves a disk far less than L).
+// Written once: the engine's wrap pass and an integrator's fused pass
+// (Integrator::correct_wrap_predict) must give the same bits.
+[[gnu::always_inline]] inline double into_box(double x, double L) {
+  x += x < 0.0 ? L : 0.0;
+  x -= x >= L ? L : 0.0;
+  return x;
+}
+
 }  // namespace granflow::sim

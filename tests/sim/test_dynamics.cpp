@@ -176,6 +176,72 @@ TEST_P(ListedDisks, StepTheSameBitsAsTheAllDiskLoopsAndLeaveTheOthers) {
 INSTANTIATE_TEST_SUITE_P(Integrators, ListedDisks, ::testing::ValuesIn(test::registry_integrators()),
                          test::integrator_name);
 
+// An integrator's fused pass (a step's corrector, x put back into [0, L),
+// the next step's predictor) is the three passes it stands for, to the bit,
+// with disks leaving the box at either end; and its corrected x is the one
+// the separate passes leave.
+namespace {
+void expect_fused_pass_is_the_three_passes(const std::string& name) {
+  constexpr std::size_t n = 29;  // vector loops and their tails
+  const double L = 20.04, dt = 1e-3;
+  for (const std::size_t channels : {std::size_t{2}, std::size_t{3}}) {
+    sim::Random rng(5);
+    std::vector<std::vector<double>> init(3 * channels, std::vector<double>(n));
+    for (auto& v : init)
+      for (double& x : v) x = 2.0 * rng.uniform() - 1.0;
+    for (std::size_t i = 0; i < n; ++i)  // x: a third near 0, a third near L, a third inside
+      init[0][i] = i % 3 == 0 ? 1e-4 * rng.uniform() : i % 3 == 1 ? L - 1e-4 * rng.uniform() : L * rng.uniform();
+    for (std::size_t i = 0; i < n; ++i) init[1][i] = 50.0 * (2.0 * rng.uniform() - 1.0);  // vx: out of the box in a step
+    struct Arrays {
+      std::vector<std::vector<double>> d;
+      std::unique_ptr<sim::Integrator> integrator;
+    } apart{init, sim::make_integrator(name)}, fused{init, sim::make_integrator(name)};
+    for (Arrays* a : {&apart, &fused}) {
+      std::vector<sim::Channel> ch;
+      for (std::size_t c = 0; c < channels; ++c)
+        ch.push_back({a->d[3 * c].data(), a->d[3 * c + 1].data(), a->d[3 * c + 2].data()});
+      a->integrator->bind(ch, n);
+      a->integrator->start();
+      a->integrator->predict(dt);
+    }
+    auto forces = [&](Arrays& a) {  // a made-up law of the predicted state
+      for (std::size_t c = 0; c < channels; ++c)
+        for (std::size_t i = 0; i < n; ++i) a.d[3 * c + 2][i] = std::sin(a.d[3 * c][i]) - 0.1 * a.d[3 * c + 1][i];
+    };
+    std::vector<double> x_corrected(n);
+    int wrapped = 0;
+    for (int step = 0; step < 4; ++step) {
+      forces(apart);
+      forces(fused);
+      apart.integrator->correct(dt);
+      for (double& x : apart.d[0]) {
+        wrapped += x < 0.0 || x >= L;
+        x = sim::into_box(x, L);
+      }
+      const std::vector<double> apart_x = apart.d[0];
+      apart.integrator->predict(dt);
+      fused.integrator->correct_wrap_predict(dt, L, x_corrected.data());
+      for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(x_corrected[i], apart_x[i]) << name << ": corrected x of disk " << i << ", step " << step;
+        for (std::size_t c = 0; c < channels; ++c)
+          for (std::size_t k = 0; k < 3; ++k)
+            EXPECT_EQ(fused.d[3 * c + k][i], apart.d[3 * c + k][i])
+                << name << ": " << channels << " channels, channel " << c << " array " << k << " of disk " << i;
+      }
+    }
+    EXPECT_GE(wrapped, 8) << "the disks should leave the box at both ends";
+  }
+}
+
+}  // namespace
+
+// (gear3 has the pass; an integrator without keeps fuses_steps() false and is never asked.)
+TEST(FusedSteps, CorrectWrapPredictIsTheThreePassesToTheBit) {
+  ASSERT_TRUE(sim::make_integrator("gear3")->fuses_steps());
+  for (const std::string& name : test::registry_integrators())
+    if (sim::make_integrator(name)->fuses_steps()) expect_fused_pass_is_the_three_passes(name);
+}
+
 // Never trust a declared order: each integrator's global error on a smooth
 // problem (the oscillator x'' = -x - 2 g x', started from its exact
 // derivatives, error at t = 20) falls as dt^p. Undamped (a force of the

@@ -405,6 +405,28 @@ TEST(FreeFlight, ADenseFlowIsSteppedWholeUntilTheNextMultipleOfItsWindow) {
   EXPECT_EQ(bad_share, 0);
 }
 
+// A dense window's steps are taken in one go, fused where the integrator
+// can (Run::step_all_until), as are a stepped run's: the same bits and the
+// same crossings as the same steps taken one call at a time (each unfused).
+TEST(FreeFlight, FusedStepsInsideADenseWindowAreTheStepsOneByOne) {
+  const std::vector<std::string> dense{"scene.n=25", "scene.sin_theta=0.35", "scene.t_end=40"};
+  for (const char* mode : {"step", "jump"}) {
+    sim::Run chunked(with_mode(dense, mode)), one_by_one(with_mode(dense, mode));
+    chunked.run(nullptr, {});
+    while (one_by_one.state().step < chunked.state().step) one_by_one.step();
+    EXPECT_TRUE(same_bits(chunked.state(), one_by_one.state())) << mode;
+    EXPECT_GT(chunked.crossings().step.size(), 10u) << mode;
+    EXPECT_EQ(chunked.crossings().step, one_by_one.crossings().step) << mode;
+    EXPECT_EQ(chunked.crossings().time, one_by_one.crossings().time) << mode;
+    EXPECT_EQ(chunked.crossings().particle, one_by_one.crossings().particle) << mode;
+    EXPECT_EQ(chunked.crossings().direction, one_by_one.crossings().direction) << mode;
+    if (std::string(mode) == "jump") {
+      EXPECT_GT(chunked.free_flight()->counters().window_disk_steps, chunked.free_flight()->counters().active_disk_steps / 2);
+      EXPECT_EQ(chunked.free_flight()->counters().window_disk_steps, one_by_one.free_flight()->counters().window_disk_steps);
+    }
+  }
+}
+
 // A checkpoint taken inside such a window resumes it: the same bits as the
 // run that went straight on (the window lives in flight/retry).
 TEST(FreeFlight, ACheckpointInsideADenseWindowGivesTheSameBits) {
