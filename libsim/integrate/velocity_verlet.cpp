@@ -27,6 +27,27 @@ namespace {
   v[i] += half * a_new[i];  // kick
   a[i] = a_new[i];
 }
+// A step's last kick and the next step's kick-drift on one channel, x put
+// back into [0, L) in between on channel x (Wrap; the kick leaves q as it is).
+template <bool Wrap>
+[[gnu::noinline]] void kick_then_kick_drift_all(std::size_t n, double* __restrict q, double* __restrict v,
+                                                double* __restrict a, const double* __restrict a_new, double dt,
+                                                double half, double L, double* __restrict x_corrected) {
+  for (std::size_t i = 0; i < n; ++i) {
+    double qi = q[i], vi = v[i];
+    const double ai = a_new[i];
+    vi += half * ai;  // kick
+    if constexpr (Wrap) {
+      qi = into_box(qi, L);
+      x_corrected[i] = qi;
+    }
+    vi += half * ai;  // the next step's kick
+    qi += dt * vi;    // drift
+    q[i] = qi;
+    v[i] = vi;
+    a[i] = ai;
+  }
+}
 [[gnu::noinline]] void kick_drift_all(std::size_t n, double* __restrict q, double* __restrict v,
                                       const double* __restrict a, double dt, double half) {
   for (std::size_t i = 0; i < n; ++i) kick_drift(i, q, v, a, dt, half);
@@ -64,6 +85,18 @@ void VelocityVerlet::correct(double dt, const DiskRange& disks) {
   }
   for (std::size_t c = 0; c < channels_.size(); ++c)
     kick_all(disks.count, channels_[c].v, a_[c].data(), channels_[c].a, half);
+}
+
+void VelocityVerlet::correct_wrap_predict(double dt, double L, double* x_corrected) {
+  const double half = 0.5 * dt;
+  const std::size_t n = a_.empty() ? 0 : a_[0].size();
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    const Channel& m = channels_[c];
+    if (c == 0)
+      kick_then_kick_drift_all<true>(n, m.q, m.v, a_[c].data(), m.a, dt, half, L, x_corrected);
+    else
+      kick_then_kick_drift_all<false>(n, m.q, m.v, a_[c].data(), m.a, dt, half, L, nullptr);
+  }
 }
 
 void VelocityVerlet::enter_free_flight(std::size_t) {}  // no higher derivatives

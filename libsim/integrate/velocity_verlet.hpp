@@ -11,6 +11,8 @@ class VelocityVerlet final : public Integrator {
   std::string_view name() const override { return "verlet"; }
   int nominal_order() const override { return 2; }
   GRANFLOW_INTEGRATOR_OVERRIDES;
+  bool fuses_steps() const override { return true; }
+  void correct_wrap_predict(double dt, double L, double* x_corrected) override;
 
  private:
   std::vector<std::vector<double>> a_;  // acceleration of the previous step
