@@ -51,27 +51,59 @@ void Gear6::start() {
 // functions of restrict parameters that are not inlined, which GCC 12
 // vectorises without runtime alias checks (as gear3's).
 namespace {
+[[gnu::always_inline]] inline void predict_values(double& q, double& v, double& a, double& b, double& c, double e,
+                                                  const double (&h)[6]) {
+  // Taylor (Pascal-triangle) predictor; FLOPS: 28
+  q += h[1] * v + h[2] * a + h[3] * b + h[4] * c + h[5] * e;
+  v += h[1] * a + h[2] * b + h[3] * c + h[4] * e;
+  a += h[1] * b + h[2] * c + h[3] * e;
+  b += h[1] * c + h[2] * e;
+  c += h[1] * e;
+}
+[[gnu::always_inline]] inline void correct_values(double& q, double& v, double& a, double& b, double& c, double& e,
+                                                  double a_new, const double (&k)[6]) {  // FLOPS: 11
+  const double da = a_new - a;
+  q += k[0] * da;
+  v += k[1] * da;
+  a = a_new;
+  b += k[3] * da;
+  c += k[4] * da;
+  e += k[5] * da;
+}
 [[gnu::always_inline]] inline void predict_at(std::size_t i, double* __restrict q, double* __restrict v,
                                               double* __restrict a, double* __restrict b, double* __restrict c,
                                               const double* __restrict e, const double (&h)[6]) {
-  // Taylor (Pascal-triangle) predictor; FLOPS: 28
-  q[i] += h[1] * v[i] + h[2] * a[i] + h[3] * b[i] + h[4] * c[i] + h[5] * e[i];
-  v[i] += h[1] * a[i] + h[2] * b[i] + h[3] * c[i] + h[4] * e[i];
-  a[i] += h[1] * b[i] + h[2] * c[i] + h[3] * e[i];
-  b[i] += h[1] * c[i] + h[2] * e[i];
-  c[i] += h[1] * e[i];
+  predict_values(q[i], v[i], a[i], b[i], c[i], e[i], h);
 }
 [[gnu::always_inline]] inline void correct_at(std::size_t i, double* __restrict q, double* __restrict v,
                                               double* __restrict a, double* __restrict b, double* __restrict c,
                                               double* __restrict e, const double* __restrict a_new,
-                                              const double (&k)[6]) {  // FLOPS: 11
-  const double da = a_new[i] - a[i];
-  q[i] += k[0] * da;
-  v[i] += k[1] * da;
-  a[i] = a_new[i];
-  b[i] += k[3] * da;
-  c[i] += k[4] * da;
-  e[i] += k[5] * da;
+                                              const double (&k)[6]) {
+  correct_values(q[i], v[i], a[i], b[i], c[i], e[i], a_new[i], k);
+}
+// A step's corrector, x put back into [0, L) on channel x (Wrap), and the
+// next step's predictor, in one pass (Integrator::correct_wrap_predict).
+template <bool Wrap>
+[[gnu::noinline]] void correct_predict_all(std::size_t n, double* __restrict q, double* __restrict v,
+                                           double* __restrict a, double* __restrict b, double* __restrict c,
+                                           double* __restrict e, const double* __restrict a_new,
+                                           const double (&k)[6], const double (&h)[6], double L,
+                                           double* __restrict x_corrected) {
+  for (std::size_t i = 0; i < n; ++i) {
+    double qi = q[i], vi = v[i], ai = a[i], bi = b[i], ci = c[i], ei = e[i];
+    correct_values(qi, vi, ai, bi, ci, ei, a_new[i], k);
+    if constexpr (Wrap) {
+      qi = into_box(qi, L);
+      x_corrected[i] = qi;
+    }
+    predict_values(qi, vi, ai, bi, ci, ei, h);
+    q[i] = qi;
+    v[i] = vi;
+    a[i] = ai;
+    b[i] = bi;
+    c[i] = ci;
+    e[i] = ei;
+  }
 }
 [[gnu::noinline]] void predict_all(std::size_t n, double* __restrict q, double* __restrict v, double* __restrict a,
                                    double* __restrict b, double* __restrict c, const double* __restrict e,
@@ -88,9 +120,21 @@ namespace {
 void Gear6::predict(double dt) { predict(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 void Gear6::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[0].size())); }
 
-void Gear6::predict(double dt, const DiskRange& disks) {
+namespace {
+void predictor_powers(double dt, double (&h)[6]) {
   const double h2 = dt * dt / 2.0, h3 = h2 * dt / 3.0, h4 = h3 * dt / 4.0, h5 = h4 * dt / 5.0;
-  const double h[6] = {1.0, dt, h2, h3, h4, h5};
+  h[0] = 1.0, h[1] = dt, h[2] = h2, h[3] = h3, h[4] = h4, h[5] = h5;
+}
+// Unscaled: x^(k) += c_k (k! / dt^k) (dt^2 / 2) (a_new - a_p).
+void corrector_factors(double dt, double c0, double (&k)[6]) {
+  k[0] = c0 * dt * dt / 2.0, k[1] = c1 * dt / 2.0, k[2] = 1.0, k[3] = c3 * 3.0 / dt, k[4] = c4 * 12.0 / (dt * dt),
+  k[5] = c5 * 60.0 / (dt * dt * dt);
+}
+}  // namespace
+
+void Gear6::predict(double dt, const DiskRange& disks) {
+  double h[6];
+  predictor_powers(dt, h);
   const std::size_t channels = channels_.size();
   if (DiskRange list; disks.listed(list)) {  // disk by disk, every channel of one disk in turn
     for (std::size_t k = 0; k < list.count; ++k)
@@ -105,9 +149,8 @@ void Gear6::predict(double dt, const DiskRange& disks) {
 }
 
 void Gear6::correct(double dt, const DiskRange& disks) {
-  // Unscaled: x^(k) += c_k (k! / dt^k) (dt^2 / 2) (a_new - a_p).
-  const double k[6] = {c0_ * dt * dt / 2.0, c1 * dt / 2.0, 1.0, c3 * 3.0 / dt, c4 * 12.0 / (dt * dt),
-                       c5 * 60.0 / (dt * dt * dt)};
+  double k[6];
+  corrector_factors(dt, c0_, k);
   const std::size_t channels = channels_.size();
   if (DiskRange list; disks.listed(list)) {
     for (std::size_t n = 0; n < list.count; ++n)
@@ -119,6 +162,22 @@ void Gear6::correct(double dt, const DiskRange& disks) {
   for (std::size_t ch = 0; ch < channels; ++ch)
     correct_all(disks.count, channels_[ch].q, channels_[ch].v, a_[ch].data(), b_[ch].data(), c_[ch].data(),
                 e_[ch].data(), channels_[ch].a, k);
+}
+
+void Gear6::correct_wrap_predict(double dt, double L, double* x_corrected) {
+  double k[6], h[6];
+  corrector_factors(dt, c0_, k);
+  predictor_powers(dt, h);
+  const std::size_t n = a_.empty() ? 0 : a_[0].size();
+  for (std::size_t ch = 0; ch < channels_.size(); ++ch) {
+    const Channel& m = channels_[ch];
+    if (ch == 0)
+      correct_predict_all<true>(n, m.q, m.v, a_[ch].data(), b_[ch].data(), c_[ch].data(), e_[ch].data(), m.a, k, h,
+                                L, x_corrected);
+    else
+      correct_predict_all<false>(n, m.q, m.v, a_[ch].data(), b_[ch].data(), c_[ch].data(), e_[ch].data(), m.a, k,
+                                 h, L, nullptr);
+  }
 }
 
 bool Gear6::in_free_flight(std::size_t i, std::span<const double> g, double dt) const {

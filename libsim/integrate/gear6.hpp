@@ -14,6 +14,8 @@ class Gear6 final : public Integrator {
   std::string_view name() const override { return "gear6"; }
   int nominal_order() const override { return 5; }
   GRANFLOW_INTEGRATOR_OVERRIDES;
+  bool fuses_steps() const override { return true; }
+  void correct_wrap_predict(double dt, double L, double* x_corrected) override;
 
  private:
   double c0_;

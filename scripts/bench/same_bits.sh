@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Do two granflow binaries give the same bits? Eight scenes (two of them
-# with velocity Verlet), each stepped and with jumps, run by both (side by
+# Do two granflow binaries give the same bits? Nine scenes (two of them
+# with velocity Verlet, one with gear6), each stepped and with jumps, run by both (side by
 # side, one per core); their run files are compared dataset by dataset with
 # h5diff (attributes such as wall times are left out). Prints "same" or the
 # first differences per scene and mode; exits 1 if any differ. What an
@@ -27,6 +27,7 @@ cases=(
   "fig6c|$S/fig6c.ini --set scene.t_end=200 --set output.snapshot_every=50"
   "fig2_verlet|$S/fig2_rho1.00.ini --set model.integrator=verlet --set scene.t_end=400 --set output.snapshot_every=50"
   "dense_verlet|$S/fig2_rho1.00.ini --set model.integrator=verlet --set scene.n=30 --set scene.sin_theta=0.35 --set scene.t_end=200 --set output.snapshot_every=50"
+  "dense_gear6|$S/fig2_rho1.00.ini --set model.integrator=gear6 --set scene.n=30 --set scene.sin_theta=0.35 --set scene.t_end=100 --set output.snapshot_every=50"
 )
 bad=0
 for c in "${cases[@]}"; do

@@ -235,7 +235,8 @@ void expect_fused_pass_is_the_three_passes(const std::string& name) {
 
 }  // namespace
 
-// (gear3 has the pass; an integrator without keeps fuses_steps() false and is never asked.)
+// (gear3, gear6 and Verlet have the pass; an integrator without it keeps
+// fuses_steps() false and is stepped by the separate passes.)
 TEST(FusedSteps, CorrectWrapPredictIsTheThreePassesToTheBit) {
   ASSERT_TRUE(sim::make_integrator("gear3")->fuses_steps());
   for (const std::string& name : test::registry_integrators())
