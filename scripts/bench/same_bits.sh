@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Do two granflow binaries give the same bits? Nine scenes (two of them
-# with velocity Verlet, one with gear6), each stepped and with jumps, run by both (side by
-# side, one per core); their run files are compared dataset by dataset with
-# h5diff (attributes such as wall times are left out). Prints "same" or the
-# first differences per scene and mode; exits 1 if any differ. What an
-# engine change that claims the same bits is checked with.
+# with velocity Verlet, one with gear6), each stepped and with jumps, run by
+# both (side by side, one per core); their run files are compared dataset by
+# dataset with h5diff (attributes such as wall times are left out). Prints
+# "same" or the first differences per scene and mode; exits 1 if any differ.
+# What an engine change that claims the same bits is checked with.
 #
 #   scripts/bench/same_bits.sh BIN_A BIN_B
 set -euo pipefail
