@@ -153,7 +153,7 @@ void Run::step_to(std::int64_t limit) {
   // of a small box stepped whole, costs little more than the loop's own
   // bookkeeping (the next multiple of each interval) did.
   if (!jump_) {
-    if (state_.step < limit) step_all_until(limit, [](std::int64_t) {});
+    step_all_until(limit, [](std::int64_t) { return true; }, [](std::int64_t) { return true; });
     return;
   }
   do step_active(limit);
@@ -165,47 +165,34 @@ void Run::step() {
   if (jump_) state();  // the view a caller may hold, brought up to date
 }
 
-void Run::step_all() {
-  const std::int64_t next = state_.step + 1;
-  const double dt = scene_.dt;
-  x_prev_ = state_.x;
-  composition_.integrator->predict(dt);
-  compute_forces(next);
-  composition_.integrator->correct(dt);
-  state_.step = next;
-  wrap_and_cross(next);
-}
-
-template <class Between>
-void Run::step_all_until(std::int64_t last, Between&& between) {
+template <class AfterForces, class Between>
+void Run::step_all_until(std::int64_t last, AfterForces&& after_forces, Between&& between) {
+  // Where nothing between two steps reads the state, a step's corrector and
+  // the next step's predictor are one pass: the same operations on the same
+  // values as step_all's, in another order across disks only.
   Integrator& integrator = *composition_.integrator;
-  if (last - state_.step < 2 || !integrator.fuses_steps()) {
-    while (state_.step < last) {
-      step_all();
-      between(state_.step);
-    }
-    return;
-  }
-  // The steps before the last one: forces at the predicted state, then that
-  // step corrected and the next predicted in one pass. The same operations
-  // on the same values as step_all's, in another order across disks only.
+  const bool fuses = integrator.fuses_steps();
   const double dt = scene_.dt, L = scene_.L();
-  x_prev_ = state_.x;
-  integrator.predict(dt);
-  for (;;) {
+  bool predicted = false;
+  while (state_.step < last) {
     const std::int64_t next = state_.step + 1;
+    if (!predicted) {
+      x_prev_ = state_.x;
+      integrator.predict(dt);
+    }
     compute_forces(next);
     state_.step = next;
-    if (next == last) {
+    const bool unread = after_forces(next);
+    predicted = fuses && unread && next < last;
+    if (predicted) {
+      integrator.correct_wrap_predict(dt, L, x_corrected_.data());
+      cross(x_corrected_, next);
+      x_prev_.swap(x_corrected_);
+    } else {
       integrator.correct(dt);
       wrap_and_cross(next);
-      between(next);
-      return;
     }
-    integrator.correct_wrap_predict(dt, L, x_corrected_.data());
-    cross(x_corrected_, next);
-    x_prev_.swap(x_corrected_);
-    between(next);
+    if (!between(next)) return;
   }
 }
 
@@ -280,26 +267,45 @@ void Run::step_active(std::int64_t limit) {
       // 7% of a dense flow. The bench's contact share reads them on a sample
       // of the window's steps. Nor does after_step read positions there (no
       // disk is free), so the steps may be fused (step_all_until).
-      step_all_until(std::min(limit, flight_.dense_window_end() - 1), [&](std::int64_t s) {
-        ++c.active_steps;
-        c.active_disk_steps += n;
-        c.window_disk_steps += n;
-        if (s % window_contact_every_ == 0) {
-          c.window_sampled_disk_steps += n;
-          c.window_sampled_contact_disk_steps += mark_touched();
-        }
-        flight_.after_step(s);
-      });
+      step_all_until(
+          std::min(limit, flight_.dense_window_end() - 1), [](std::int64_t) { return true; },
+          [&](std::int64_t s) {
+            ++c.active_steps;
+            c.active_disk_steps += n;
+            c.window_disk_steps += n;
+            if (s % window_contact_every_ == 0) {
+              c.window_sampled_disk_steps += n;
+              c.window_sampled_contact_disk_steps += mark_touched();
+            }
+            flight_.after_step(s);
+            return true;
+          });
       return;
     }
-    step_all();
-    ++c.active_steps;
-    c.active_disk_steps += n;
-    const std::int64_t in_contact = mark_touched();
-    c.contact_disk_steps += in_contact;
-    // Every disk touching something (a dense pile): nothing to free, nothing free to wake.
-    if (in_contact == n) flight_.follow_list();
-    else flight_.after_step(state_.step);
+    // Which disks touched something is read off the forces, before the
+    // corrector. Every disk touching something (a dense pile): nothing to
+    // free, nothing free to wake, and only the list's neighbour table follows
+    // (no position read), so such steps go on fused. The first step with a
+    // disk untouched ends corrected and goes to the schedule (its tries).
+    bool all_touching = false;
+    step_all_until(
+        limit,
+        [&](std::int64_t) {
+          ++c.active_steps;
+          c.active_disk_steps += n;
+          const std::int64_t in_contact = mark_touched();
+          c.contact_disk_steps += in_contact;
+          all_touching = in_contact == n;
+          return all_touching;
+        },
+        [&](std::int64_t s) {
+          if (!all_touching) {
+            flight_.after_step(s);
+            return false;
+          }
+          flight_.follow_list();
+          return true;
+        });
     return;
   }
   const std::int64_t next = state_.step + 1;

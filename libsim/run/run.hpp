@@ -105,14 +105,14 @@ class Run {
   // Every step up to `limit` (with free-flight jumps, the clock jumping
   // where no disk is active).
   void step_to(std::int64_t limit);
-  void step_all();
-  // Every disk stepped up to step `last` (> the current step), calling
-  // between(s) after each step s. With an integrator that fuses steps
-  // (Integrator::correct_wrap_predict), between the first and the last of
-  // them the arrays hold the next step's predicted state: between() must
-  // read no position or velocity. The last step ends corrected, as step_all's.
-  template <class Between>
-  void step_all_until(std::int64_t last, Between&& between);
+  // Every disk stepped, step by step, up to step `last` at most. After step
+  // s's forces after_forces(s) says whether nothing between s and s + 1
+  // reads a position or a velocity; if so (and s < last) s's corrector and
+  // the next predictor are one pass (Integrator::correct_wrap_predict), and
+  // the arrays hold the predicted state when between(s) is called; else the
+  // step ends corrected, as step_all's. between(s) false ends the steps.
+  template <class AfterForces, class Between>
+  void step_all_until(std::int64_t last, AfterForces&& after_forces, Between&& between);
   // step_all's x wrap and crossings test against x_prev_.
   void wrap_and_cross(std::int64_t step);
   // The crossings between x_prev_ and x_now (both wrapped, corrected x).
