@@ -123,11 +123,20 @@ void Gear6::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[
 namespace {
 void predictor_powers(double dt, double (&h)[6]) {
   const double h2 = dt * dt / 2.0, h3 = h2 * dt / 3.0, h4 = h3 * dt / 4.0, h5 = h4 * dt / 5.0;
-  h[0] = 1.0, h[1] = dt, h[2] = h2, h[3] = h3, h[4] = h4, h[5] = h5;
+  h[0] = 1.0;
+  h[1] = dt;
+  h[2] = h2;
+  h[3] = h3;
+  h[4] = h4;
+  h[5] = h5;
 }
 // Unscaled: x^(k) += c_k (k! / dt^k) (dt^2 / 2) (a_new - a_p).
 void corrector_factors(double dt, double c0, double (&k)[6]) {
-  k[0] = c0 * dt * dt / 2.0, k[1] = c1 * dt / 2.0, k[2] = 1.0, k[3] = c3 * 3.0 / dt, k[4] = c4 * 12.0 / (dt * dt),
+  k[0] = c0 * dt * dt / 2.0;
+  k[1] = c1 * dt / 2.0;
+  k[2] = 1.0;
+  k[3] = c3 * 3.0 / dt;
+  k[4] = c4 * 12.0 / (dt * dt);
   k[5] = c5 * 60.0 / (dt * dt * dt);
 }
 }  // namespace

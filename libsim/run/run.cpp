@@ -169,7 +169,7 @@ template <class AfterForces, class Between>
 void Run::step_all_until(std::int64_t last, AfterForces&& after_forces, Between&& between) {
   // Where nothing between two steps reads the state, a step's corrector and
   // the next step's predictor are one pass: the same operations on the same
-  // values as step_all's, in another order across disks only.
+  // values as the separate passes, in another order across disks only.
   Integrator& integrator = *composition_.integrator;
   const bool fuses = integrator.fuses_steps();
   const double dt = scene_.dt, L = scene_.L();

@@ -110,16 +110,16 @@ class Run {
   // reads a position or a velocity; if so (and s < last) s's corrector and
   // the next predictor are one pass (Integrator::correct_wrap_predict), and
   // the arrays hold the predicted state when between(s) is called; else the
-  // step ends corrected, as step_all's. between(s) false ends the steps.
+  // step ends corrected (then wrapped). between(s) false ends the steps.
   template <class AfterForces, class Between>
   void step_all_until(std::int64_t last, AfterForces&& after_forces, Between&& between);
-  // step_all's x wrap and crossings test against x_prev_.
+  // A corrected step's x wrap and crossings test against x_prev_.
   void wrap_and_cross(std::int64_t step);
   // The crossings between x_prev_ and x_now (both wrapped, corrected x).
   void cross(const std::vector<double>& x_now, std::int64_t step);
   void report_crossings(const double* x_now, std::int64_t step);
   void step_active(std::int64_t limit);
-  // Marks the disks whose forces are not gravity's alone (after an all-disk step); how many.
+  // Marks the disks whose forces are not gravity's alone (from an all-disk step's forces); how many.
   std::int64_t mark_touched();
   void start_integrator();
   std::vector<Channel> channels();
