@@ -100,6 +100,9 @@ class PairTerm final : public ForceTerm {
     double max_overlap = stats_.max_overlap;
     std::int64_t contacts = 0;
     if (list_.rows() != s.size()) return;  // no list yet: only before the first build
+    // A pair needs two active disks (a free one touches nothing: the schedule
+    // wakes it first). A lone active disk is 43% of fig2's stepped steps.
+    if (active.disks.count < 2) return;
     active.disks.for_each([&](std::size_t i) {
       for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
         const std::uint32_t j = nbr[e];

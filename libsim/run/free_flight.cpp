@@ -156,6 +156,7 @@ void FreeFlight::rebuild_active() {
   woken_.clear();
   full_rebuild_ = false;
   active_dirty_ = false;
+  ++active_version_;
 }
 
 void FreeFlight::rebuild_adjacency() {

@@ -127,6 +127,9 @@ class FreeFlight {
   void reset();
 
   std::span<const std::uint32_t> active() const { return active_; }
+  // Changes whenever the active list may have (a wake, a freeing, a reset):
+  // while it does not, a caller may keep the list's span from one step to the next.
+  std::uint64_t active_version() const { return active_version_; }
   const Setup& setup() const { return setup_; }
   std::size_t free_count() const { return n_free_; }
   // Inside a dense window at step s: every disk active, no try looked at.
@@ -300,6 +303,7 @@ class FreeFlight {
   WakeCause cause_ = WakeCause::base;
   std::vector<std::uint8_t> is_active_, touched_;
   std::vector<std::uint32_t> active_;
+  std::uint64_t active_version_ = 0;
   std::size_t n_free_ = 0;
   bool active_dirty_ = false, full_rebuild_ = true;
   std::vector<std::uint32_t> woken_;  // since the active list was last brought up to date

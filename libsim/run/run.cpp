@@ -308,48 +308,54 @@ void Run::step_active(std::int64_t limit) {
         });
     return;
   }
-  const std::int64_t next = state_.step + 1;
+  // The steps of the active disks, for as long as the schedule keeps the same
+  // ones: the list, its pointers and the step's constants stay as they are
+  // (a lone disk rolling on the base is 43% of fig2's stepped steps).
   const double dt = scene_.dt, L = scene_.L();
   const DiskRange disks = DiskRange::of(active);
+  const std::uint64_t version = flight_.active_version();
   double* x = state_.x.data();
   std::uint8_t* touched = flight_.touched();
   const bool spin = state_.has_spin();
   // The sums start from gravity, as in compute_forces (0 + g is g: the same bits).
   const GravityTerm* gravity = composition_.gravity;
   const double g_x = gravity ? gravity->g_x() : 0.0, g_y = gravity ? gravity->g_y() : 0.0;
-  disks.for_each([&](std::size_t i) {  // one pass: what the step reads fresh
-    x_prev_[i] = x[i];
-    accel_.ax[i] = g_x;
-    accel_.ay[i] = g_y;
-    if (spin) accel_.alpha[i] = 0.0;
-    touched[i] = 0;
-  });
-  composition_.integrator->predict(dt, disks);
-  const ActiveDisks on{disks, flight_.is_active(), touched};
-  for (auto& t : composition_.terms)
-    if (t.get() != gravity) t->add_on(state_, accel_, next, on);
-  composition_.integrator->correct(dt, disks);
-  state_.step = next;
   const double x_f = crossings_.x_f;
-  std::int64_t in_contact = 0;
-  // The wrap, the crossings and the schedule's test of the pair list (has an
-  // active disk left the list's reach?) in one pass over the stepped disks.
-  const FreeFlight::ListCheck list = flight_.list_check(next);
-  bool list_out = false;
   const double *y = state_.y.data(), *vx = state_.vx.data(), *vy = state_.vy.data();
-  disks.for_each([&](std::size_t i) {
-    const double xi = into_box(x[i], L);
-    x[i] = xi;
-    if ((x_prev_[i] < x_f) != (xi < x_f)) crossings_.check_move(i, x_prev_[i], xi, next, dt);
-    in_contact += touched[i];
-    list_out |= list.outside(i, xi, y[i], vx[i], vy[i]);
-  });
+  const ActiveDisks on{disks, flight_.is_active(), touched};
   auto& c = flight_.counters();
-  ++c.active_steps;
-  c.active_disk_steps += static_cast<std::int64_t>(active.size());
-  c.contact_disk_steps += in_contact;
-  flight_.after_step(next, list.valid ? (list_out ? FreeFlight::ListState::out : FreeFlight::ListState::within)
-                                      : FreeFlight::ListState::unknown);
+  do {
+    const std::int64_t next = state_.step + 1;
+    disks.for_each([&](std::size_t i) {  // one pass: what the step reads fresh
+      x_prev_[i] = x[i];
+      accel_.ax[i] = g_x;
+      accel_.ay[i] = g_y;
+      if (spin) accel_.alpha[i] = 0.0;
+      touched[i] = 0;
+    });
+    composition_.integrator->predict(dt, disks);
+    for (auto& t : composition_.terms)
+      if (t.get() != gravity) t->add_on(state_, accel_, next, on);
+    composition_.integrator->correct(dt, disks);
+    state_.step = next;
+    std::int64_t in_contact = 0;
+    // The wrap, the crossings and the schedule's test of the pair list (has an
+    // active disk left the list's reach?) in one pass over the stepped disks.
+    const FreeFlight::ListCheck list = flight_.list_check(next);
+    bool list_out = false;
+    disks.for_each([&](std::size_t i) {
+      const double xi = into_box(x[i], L);
+      x[i] = xi;
+      if ((x_prev_[i] < x_f) != (xi < x_f)) crossings_.check_move(i, x_prev_[i], xi, next, dt);
+      in_contact += touched[i];
+      list_out |= list.outside(i, xi, y[i], vx[i], vy[i]);
+    });
+    ++c.active_steps;
+    c.active_disk_steps += static_cast<std::int64_t>(disks.count);
+    c.contact_disk_steps += in_contact;
+    flight_.after_step(next, list.valid ? (list_out ? FreeFlight::ListState::out : FreeFlight::ListState::within)
+                                        : FreeFlight::ListState::unknown);
+  } while (state_.step < limit && flight_.active_version() == version);
 }
 
 void Run::advance(std::int64_t k) {

@@ -156,6 +156,19 @@ TEST(FreeFlight, TheRunLoopsChunksAreTheStepsOneByOne) {
     chunked.run(nullptr, {});
     while (one_by_one.state().step < chunked.state().step) one_by_one.step();
     EXPECT_TRUE(same_bits(chunked.state(), one_by_one.state())) << mode;
+    EXPECT_EQ(chunked.crossings().step, one_by_one.crossings().step) << mode;
+    EXPECT_EQ(chunked.crossings().particle, one_by_one.crossings().particle) << mode;
+    if (std::string(mode) == "jump") {
+      // A chunk steps the active disks for as long as the schedule keeps the
+      // same ones (Run::step_active): the same steps, frees and wakes as one call a step.
+      const sim::FlightCounters &a = chunked.free_flight()->counters(), &b = one_by_one.free_flight()->counters();
+      EXPECT_GT(a.frees, 50) << mode;
+      EXPECT_EQ(a.active_steps, b.active_steps);
+      EXPECT_EQ(a.active_disk_steps, b.active_disk_steps);
+      EXPECT_EQ(a.contact_disk_steps, b.contact_disk_steps);
+      EXPECT_EQ(a.frees, b.frees);
+      EXPECT_EQ(a.wakes, b.wakes);
+    }
     const auto& steps = chunked.energy().step;
     ASSERT_EQ(steps.size(), 44u) << mode;  // t = 0, 0.7, ..., 29.4, and the end at 30
     for (std::size_t k = 0; k + 1 < steps.size(); ++k) EXPECT_EQ(steps[k], static_cast<std::int64_t>(7000 * k)) << mode;
