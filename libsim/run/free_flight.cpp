@@ -13,7 +13,10 @@ namespace granflow::sim {
 namespace {
 
 // Any x difference folded into [-L/2, L/2] (a frame's drift may exceed L).
-double fold_dx(double dx, double L) { return dx - L * std::nearbyint(dx / L); }
+// Within (-L/2, L/2) the quotient rounds to at most 1/2 in size and nearbyint
+// to 0, so dx itself is the fold to the bit: no division there (most calls,
+// one a step).
+double fold_dx(double dx, double L) { return std::abs(dx) < 0.5 * L ? dx : dx - L * std::nearbyint(dx / L); }
 
 }  // namespace
 
