@@ -10,16 +10,6 @@
 
 namespace granflow::sim {
 
-namespace {
-
-// Any x difference folded into [-L/2, L/2] (a frame's drift may exceed L).
-// Within (-L/2, L/2) the quotient rounds to at most 1/2 in size and nearbyint
-// to 0, so dx itself is the fold to the bit: no division there (most calls,
-// one a step).
-double fold_dx(double dx, double L) { return std::abs(dx) < 0.5 * L ? dx : dx - L * std::nearbyint(dx / L); }
-
-}  // namespace
-
 void FreeFlight::bind(const Setup& setup, State* state, const Accel* accel, Integrator* integrator, PairList* list) {
   setup_ = setup;
   state_ = state;
@@ -57,17 +47,6 @@ void FreeFlight::reset() {
 void FreeFlight::set_frame(double ux, double uy, std::int64_t s) {
   frame_u_.assign({ux, uy});
   frame_step_.assign({s});
-}
-
-void FreeFlight::frame_shift(std::int64_t s, double& sx, double& sy) const {
-  // Asked for every step and by every plan of a flight: kept for the last step
-  // asked (a division and a rounding less each time), keyed by the frame too.
-  if (s != shift_.step || frame_step_[0] != shift_.frame_step || frame_u_[0] != shift_.ux || frame_u_[1] != shift_.uy) {
-    const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
-    shift_ = {s, frame_step_[0], frame_u_[0], frame_u_[1], fold_dx(frame_u_[0] * tau, setup_.L), frame_u_[1] * tau};
-  }
-  sx = shift_.sx;
-  sy = shift_.sy;
 }
 
 [[gnu::always_inline]] inline void FreeFlight::displacement(std::size_t i, double x, double y, std::int64_t s, double& ex, double& ey) const {
@@ -219,21 +198,6 @@ void FreeFlight::fill_view(State& view, std::int64_t s) const {
 
 [[gnu::always_inline]] inline double FreeFlight::list_reach(double speed) const {
   return list_reach_of(0.5 * setup_.skin, setup_.dt, speed);
-}
-
-FreeFlight::ListCheck FreeFlight::list_check(std::int64_t s) const {
-  ListCheck c;
-  if (!list_ || list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return c;
-  c.valid = true;
-  c.L = setup_.L;
-  frame_shift(s, c.sx, c.sy);  // displacement(), its frame shift out of the loop
-  c.ux = frame_u_[0];
-  c.uy = frame_u_[1];
-  c.half_skin = 0.5 * setup_.skin;
-  c.dt = setup_.dt;
-  c.xr = list_->x_ref().data();
-  c.yr = list_->y_ref().data();
-  return c;
 }
 
 bool FreeFlight::list_due() const {
@@ -637,17 +601,17 @@ void FreeFlight::follow_list() {
 [[gnu::always_inline]] inline bool FreeFlight::guard_holds(std::uint32_t a, std::int64_t s) const {
   const Guard& g = guard_[a];
   if (g.step < 0) return false;
+  if (g.left_0 == std::numeric_limits<double>::infinity()) return true;  // no free neighbour to come near
   // Every free neighbour j: |r_aj| >= d + clearance - |dr_a| - |dr_j|, with
   // |dr_j| <= |v_j|_1 tau + |g|_1 tau^2 / 2 on its parabola, and its reach in
   // check_free_neighbours uses |v_j|_1 <= v1 + |g|_1 tau. If what is left
   // exceeds that reach for the largest |v_j|_1, the check would wake nothing.
-  const double dt = setup_.dt, m_a = margin(a, 0.0), per_speed = 4.0 * dt;  // waking_reach's terms
-  const double tau = static_cast<double>(s - g.step) * dt;
-  const double g1 = std::abs(setup_.g[0]) + std::abs(setup_.g[1]);
-  const double left = g.clearance - (g.v1 + 0.5 * g1 * tau) * tau - m_a - per_speed * (g.v1 + g1 * tau);
+  const double tau = static_cast<double>(s - g.step) * setup_.dt;
+  const double left = g.left_0 - (g.rate + g.curve * tau) * tau - margin(a, 0.0);
   const double dx = wrap_dx(state_->x[a] - g.x, setup_.L), dy = state_->y[a] - g.y;
   return left > 0.0 && dx * dx + dy * dy < (1.0 - 1e-9) * left * left;
 }
+
 
 void FreeFlight::check_free_neighbours(std::uint32_t a, std::int64_t s) {
   const double L = setup_.L;
@@ -670,7 +634,11 @@ void FreeFlight::check_free_neighbours(std::uint32_t a, std::int64_t s) {
     least_r2 = std::min(least_r2, r2);
     v1_most = std::max(v1_most, v1);
   }
-  g = {s, xa, ya, std::sqrt(least_r2) - kDiameter, v1_most};  // wake() above cleared only the woken disks' guards
+  // The guard's bound (guard_holds): clearance - (v1 + g1 tau / 2) tau - m_a
+  // - 4 dt (v1 + g1 tau), waking_reach's terms with m_a the margin then.
+  const double clearance = std::sqrt(least_r2) - kDiameter, per_speed = 4.0 * setup_.dt;
+  const double g1 = std::abs(setup_.g[0]) + std::abs(setup_.g[1]);
+  g = {s, xa, ya, clearance - per_speed * v1_most, v1_most + per_speed * g1, 0.5 * g1};  // wake() above cleared only the woken disks' guards
 }
 
 FreeFlight::GuardAudit FreeFlight::audit_guards() const {

@@ -150,6 +150,13 @@ class FreeFlight {
   // Rebuilds the pair list with every disk at step s, then every free disk's wake.
   void rebuild_list(std::int64_t s);
 
+  // Any x difference folded into [-L/2, L/2] (a frame's drift may exceed L).
+  // Within (-L/2, L/2) the quotient rounds to at most 1/2 in size and
+  // nearbyint to 0, so dx itself is the fold to the bit: no division there
+  // (most calls, one a step).
+  static double fold_dx(double dx, double L) {
+    return std::abs(dx) < 0.5 * L ? dx : dx - L * std::nearbyint(dx / L);
+  }
   // An x difference of two disks in (-L, L) to the nearest image.
   static double wrap_dx(double dx, double L) {
     dx = dx > 0.5 * L ? dx - L : dx;
@@ -176,7 +183,7 @@ class FreeFlight {
       return !(dx * dx + dy * dy < reach * reach) || reach <= 0.0;  // NaN too
     }
   };
-  ListCheck list_check(std::int64_t s) const;
+  ListCheck list_check(std::int64_t s) const;  // inline below: the stepping loop asks it every step
   // What the caller's pass found: unknown (after_step tests the list itself),
   // an active disk out of the list's reach, or every one within it.
   enum class ListState { unknown, out, within };
@@ -254,7 +261,7 @@ class FreeFlight {
   // disks' displacements relative to one another).
   void set_frame(double ux, double uy, std::int64_t s);
   // The frame's displacement at step s (x folded into [-L/2, L/2]).
-  void frame_shift(std::int64_t s, double& sx, double& sy) const;
+  void frame_shift(std::int64_t s, double& sx, double& sy) const;  // inline below
   struct Shift {
     std::int64_t step = -1, frame_step = -1;
     double ux = 0, uy = 0, sx = 0, sy = 0;
@@ -315,10 +322,13 @@ class FreeFlight {
   // wake anything and is skipped: the same wakes at the same steps, without
   // gathering every free neighbour every step. step < 0: no guard (its free
   // neighbours changed). Not checkpointed: it only skips checks that would
-  // find nothing.
+  // find nothing. Kept as the bound's terms in tau, the time since `step`
+  // (left_0 - (rate + curve tau) tau, less the disk's margin then), since
+  // the test is made every step for every active disk (doubling it cost fig2
+  // 8.6%); left_0 infinite: no free neighbour, nothing to test.
   struct Guard {
     std::int64_t step = -1;
-    double x = 0, y = 0, clearance = 0, v1 = 0;
+    double x = 0, y = 0, left_0 = 0, rate = 0, curve = 0;
   };
   std::vector<Guard> guard_;
   std::vector<std::uint32_t> adj_start_, adj_;  // both directions of the pair list
@@ -360,5 +370,33 @@ class FreeFlight {
   bool defer_queue_ = false;            // set_wake leaves the queue to its caller
   FlightCounters counters_;
 };
+
+// Inline, as the stepping loop (Run::step_active) asks them every step: out
+// of line, their calls were 2% of fig2.
+inline void FreeFlight::frame_shift(std::int64_t s, double& sx, double& sy) const {
+  // Asked for every step and by every plan of a flight: kept for the last step
+  // asked (a division and a rounding less each time), keyed by the frame too.
+  if (s != shift_.step || frame_step_[0] != shift_.frame_step || frame_u_[0] != shift_.ux || frame_u_[1] != shift_.uy) {
+    const double tau = static_cast<double>(s - frame_step_[0]) * setup_.dt;
+    shift_ = {s, frame_step_[0], frame_u_[0], frame_u_[1], fold_dx(frame_u_[0] * tau, setup_.L), frame_u_[1] * tau};
+  }
+  sx = shift_.sx;
+  sy = shift_.sy;
+}
+
+inline FreeFlight::ListCheck FreeFlight::list_check(std::int64_t s) const {
+  ListCheck c;
+  if (!list_ || list_->rows() != state_->size() || list_builds_seen_ != list_->builds()) return c;
+  c.valid = true;
+  c.L = setup_.L;
+  frame_shift(s, c.sx, c.sy);  // displacement(), its frame shift out of the loop
+  c.ux = frame_u_[0];
+  c.uy = frame_u_[1];
+  c.half_skin = 0.5 * setup_.skin;
+  c.dt = setup_.dt;
+  c.xr = list_->x_ref().data();
+  c.yr = list_->y_ref().data();
+  return c;
+}
 
 }  // namespace granflow::sim
