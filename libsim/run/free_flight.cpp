@@ -696,8 +696,12 @@ void FreeFlight::after_step(std::int64_t s, ListState list) {
   if (n_free_ > 0 && list_ && !adj_start_.empty())
     for (std::uint32_t a : active_)
       if (is_active_[a] && !guard_holds(a, s)) check_free_neighbours(a, s);
-  // 3. Wakes that are due.
-  wake_due(s);
+  // 3. Wakes that are due (most steps none: the queue's top is later, and the
+  // call is not made).
+  if (!queue_.empty() && queue_.top().step <= s)
+    wake_due(s);
+  else if (active_dirty_)
+    rebuild_active();  // as wake_due ends
   // 4. Active disks that can fly (none inside a dense window: each one's retry is its end).
   if (s >= tries_from_)
     for (std::uint32_t i : active_)
