@@ -552,10 +552,8 @@ bool FreeFlight::settle_top() {
 
 std::int64_t FreeFlight::next_wake() { return settle_top() ? queue_.top().step : kNever; }
 
-void FreeFlight::wake_due(std::int64_t s) {
-  // Every free disk has an event queued no later than its wake, so a top
-  // after s (stale or not) means nothing is due: most steps stop at this
-  // compare, and stale events are settled only when they come up.
+void FreeFlight::wake_events_due(std::int64_t s) {
+  // Stale events are settled only when they come up.
   while (!queue_.empty() && queue_.top().step <= s && settle_top()) {
     const Event e = queue_.top();
     if (e.step > s) break;
@@ -584,7 +582,6 @@ void FreeFlight::wake_due(std::int64_t s) {
     queue_.pop();
     wake(e.disk, s, cause_of(e.disk));
   }
-  if (active_dirty_) rebuild_active();
 }
 
 void FreeFlight::follow_list() {
@@ -611,7 +608,6 @@ void FreeFlight::follow_list() {
   const double dx = wrap_dx(state_->x[a] - g.x, setup_.L), dy = state_->y[a] - g.y;
   return left > 0.0 && dx * dx + dy * dy < (1.0 - 1e-9) * left * left;
 }
-
 
 void FreeFlight::check_free_neighbours(std::uint32_t a, std::int64_t s) {
   const double L = setup_.L;
@@ -696,12 +692,8 @@ void FreeFlight::after_step(std::int64_t s, ListState list) {
   if (n_free_ > 0 && list_ && !adj_start_.empty())
     for (std::uint32_t a : active_)
       if (is_active_[a] && !guard_holds(a, s)) check_free_neighbours(a, s);
-  // 3. Wakes that are due (most steps none: the queue's top is later, and the
-  // call is not made).
-  if (!queue_.empty() && queue_.top().step <= s)
-    wake_due(s);
-  else if (active_dirty_)
-    rebuild_active();  // as wake_due ends
+  // 3. Wakes that are due.
+  wake_due(s);
   // 4. Active disks that can fly (none inside a dense window: each one's retry is its end).
   if (s >= tries_from_)
     for (std::uint32_t i : active_)

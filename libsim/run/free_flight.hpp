@@ -195,7 +195,13 @@ class FreeFlight {
   // the neighbour table follows the pair term's own rebuilds.
   void follow_list();
   // All free disks (wakes with no active disk), up to step s.
-  void wake_due(std::int64_t s);
+  void wake_due(std::int64_t s) {
+    // Every free disk has an event queued no later than its wake, so a top
+    // after s (stale or not) means nothing is due: most steps stop at this
+    // compare, made inline (out of line, the call cost fig2 1.4%).
+    if (!queue_.empty() && queue_.top().step <= s) wake_events_due(s);
+    if (active_dirty_) rebuild_active();
+  }
   void wake(std::size_t i, std::int64_t s, WakeCause why);
   // Most disks active: wake every free one, and try none before the next multiple of kDenseSteps.
   void step_all_for_a_while(std::int64_t s);
@@ -245,6 +251,8 @@ class FreeFlight {
   // Frees disk i (can_try(i, s) holds) if nothing can reach it for kMinHorizon steps.
   void try_free(std::size_t i, std::int64_t s);
   void set_wake(std::size_t i, std::int64_t w, WakeCause why);
+  // wake_due once the queue's top is due at s: every due event, in queue order.
+  void wake_events_due(std::int64_t s);
   // Brings the queue's top to a due event of a free disk; false if none is left.
   bool settle_top();
   bool list_due() const;
