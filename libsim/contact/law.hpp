@@ -46,8 +46,10 @@ using ContactForce = ContactForceOf<double>;
 // dvx, dvy = v_j - v_i; omega_sum = omega_i + omega_j. u_t is this contact's
 // history (ignored by a frictionless law). Written over the number type T
 // (double, or Lanes8: the same operations lane by lane, so the same bits).
+// Always inlined: the whole step of two disks (run/active_step.hpp) had GCC
+// call it, and inlined fig2 ran 3% faster (its other callers inline it anyway).
 template <class L, class T>
-inline ContactForceOf<T> evaluate(const L& law, T rx, T ry, T r2, T dvx, T dvy, [[maybe_unused]] T omega_sum,
+[[gnu::always_inline]] inline ContactForceOf<T> evaluate(const L& law, T rx, T ry, T r2, T dvx, T dvy, [[maybe_unused]] T omega_sum,
                                   [[maybe_unused]] T& u_t) {
   using std::sqrt;
   ContactForceOf<T> f;

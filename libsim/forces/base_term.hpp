@@ -83,10 +83,27 @@ class BaseTerm final : public ForceTerm {
                                         std::uint8_t* touched_mark) {
     add_one(s, a, step, i, touched_mark);
   }
-  [[gnu::always_inline]] void add_one(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, std::size_t i, std::uint8_t* touched_mark) {
-    const double yi = s.y[i];
+  [[gnu::always_inline]] void add_one(const State& s, Accel& a, std::int64_t step, std::size_t i, std::uint8_t* touched_mark) {
+    double omega_i = 0.0;
+    if constexpr (Law::kSpin) omega_i = s.omega[i];
+    double fx, fy, torque;
+    if (!contact_of(s.x[i], s.y[i], s.vx[i], s.vy[i], omega_i, step, i, fx, fy, torque)) return;
+    if (touched_mark) touched_mark[i] = 1;
+    a.ax[i] += fx / kMass;
+    a.ay[i] += fy / kMass;
+    if constexpr (Law::kSpin) a.alpha[i] += torque * kInvInertia;
+  }
+
+ public:
+  // Disk i's contacts with the base at (xi, yi), velocity (vxi, vyi), spin
+  // omega_i: false if it touches no glued disk (its history reset), else
+  // the sums of their forces and torques, and their histories kept. The one
+  // body of every loop of this term, and of a listed disk's step taken whole
+  // (run/active_step.hpp), so a disk gets the same bits from either.
+  [[gnu::always_inline]] bool contact_of(double xi, double yi, double vxi, double vyi,
+                                         [[maybe_unused]] double omega_i, [[maybe_unused]] std::int64_t step,
+                                         std::size_t i, double& fx_sum, double& fy_sum, double& torque_sum) {
     const double spacing = spacing_;
-    const double xi = s.x[i];
     // floor(x / s) by a product: off by one only where x sits on a glued
     // disk's centre to round-off, and then the candidates k0, k0 + 1 still
     // hold it and the other is s = (1 + 2 epsilon) d away: the same contacts
@@ -108,7 +125,7 @@ class BaseTerm final : public ForceTerm {
     }
     if (!(r2s[0] < kDiameter * kDiameter) && !(r2s[1] < kDiameter * kDiameter)) {
       if constexpr (Law::kHistory) key_[2 * i] = key_[2 * i + 1] = -1;
-      return;  // nothing added: the sums stay as they are (x + 0 is x)
+      return false;  // nothing added: the sums stay as they are (x + 0 is x)
     }
     double fx = 0.0, fy = 0.0, torque = 0.0;
     [[maybe_unused]] double u_new[2] = {0.0, 0.0};
@@ -124,9 +141,7 @@ class BaseTerm final : public ForceTerm {
         for (int slot = 0; slot < 2; ++slot)
           if (key_[2 * i + slot] == key && last_[2 * i + slot] == step - 1) u = u_t_[2 * i + slot];
       }
-      double omega_sum = 0.0;
-      if constexpr (Law::kSpin) omega_sum = s.omega[i];
-      const contact::ContactForce f = contact::evaluate(law_, rx, ry, r2, -s.vx[i], -s.vy[i], omega_sum, u);
+      const contact::ContactForce f = contact::evaluate(law_, rx, ry, r2, -vxi, -vyi, omega_i, u);
       fx += f.fx;
       fy += f.fy;
       torque += f.torque;
@@ -149,11 +164,13 @@ class BaseTerm final : public ForceTerm {
         }
       }
     }
-    if (any && touched_mark) touched_mark[i] = 1;
-    a.ax[i] += fx / kMass;
-    a.ay[i] += fy / kMass;
-    if constexpr (Law::kSpin) a.alpha[i] += torque * kInvInertia;
+    fx_sum = fx;
+    fy_sum = fy;
+    torque_sum = torque;
+    return any;
   }
+
+ private:
 
 #if GRANFLOW_LANES8
   // add_one for the `disks` disks from i (eight, or six or seven at the end;

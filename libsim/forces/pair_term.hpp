@@ -123,6 +123,27 @@ class PairTerm final : public ForceTerm {
     stats_.max_overlap = max_overlap;
   }
 
+  // The contact of the touching pair of list entry e at step `step` (r_ij =
+  // (rx, ry), r2 = |r_ij|^2, dv = v_j - v_i, omega_sum = omega_i + omega_j),
+  // its history kept: the one body of every loop of this term, and of a few
+  // listed disks' step taken whole (run/active_step.hpp).
+  [[gnu::always_inline]] contact::ContactForce contact_of([[maybe_unused]] std::int64_t step,
+                                                          [[maybe_unused]] std::size_t e, double rx, double ry,
+                                                          double r2, double dvx, double dvy, double omega_sum) {
+    double u = 0.0;
+    if constexpr (Law::kHistory) u = (history_.last[e] == step - 1) ? history_.u_t[e] : 0.0;
+    const contact::ContactForce f = contact::evaluate(law_, rx, ry, r2, dvx, dvy, omega_sum, u);
+    if constexpr (Law::kHistory) {
+      history_.u_t[e] = u;
+      history_.last[e] = step;
+    }
+    return f;
+  }
+  void count_contacts(std::int64_t contacts, double max_overlap) {
+    stats_.contacts += contacts;
+    stats_.max_overlap = max_overlap;
+  }
+
  private:
   // Every pair of (owner, nbr) that touches, in their order; entry[k] is the
   // list entry of pair k (its history) for the close pairs, k itself for the list's.
@@ -162,18 +183,11 @@ class PairTerm final : public ForceTerm {
   }
 
   // One touching pair (entry e, i < j, r_ij = (rx, ry)): the law, its history, both disks' sums.
-  void touch(const State& s, Accel& a, [[maybe_unused]] std::int64_t step, [[maybe_unused]] std::size_t e,
-             std::uint32_t i, std::uint32_t j, double rx, double ry, double r2, double& max_overlap) {
-    double u = 0.0;
-    if constexpr (Law::kHistory) u = (history_.last[e] == step - 1) ? history_.u_t[e] : 0.0;
+  void touch(const State& s, Accel& a, std::int64_t step, std::size_t e, std::uint32_t i, std::uint32_t j,
+             double rx, double ry, double r2, double& max_overlap) {
     double omega_sum = 0.0;
     if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
-    const contact::ContactForce f =
-        contact::evaluate(law_, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum, u);
-    if constexpr (Law::kHistory) {
-      history_.u_t[e] = u;
-      history_.last[e] = step;
-    }
+    const contact::ContactForce f = contact_of(step, e, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum);
     a.ax[i] += f.fx / kMass;
     a.ay[i] += f.fy / kMass;
     a.ax[j] -= f.fx / kMass;

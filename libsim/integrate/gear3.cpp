@@ -17,7 +17,8 @@
 namespace granflow::sim {
 
 namespace {
-constexpr double c0 = 1.0 / 6.0, c1 = 5.0 / 6.0, c3 = 1.0 / 3.0;  // c2 = 1
+using gear3::predict_values;
+using gear3::correct_values;
 }
 
 void Gear3::bind(std::span<const Channel> channels, std::size_t n) {
@@ -39,23 +40,7 @@ void Gear3::start() {
   }
 }
 
-// One disk's predictor and corrector on one channel: the one body every loop
-// below calls, so a disk gets the same bits whichever loop steps it.
 namespace {
-[[gnu::always_inline]] inline void predict_values(double& q, double& v, double& a, double j, double dt, double h2,
-                                                  double h3) {  // Taylor (Pascal-triangle) predictor; FLOPS: 10
-  q += dt * v + h2 * a + h3 * j;
-  v += dt * a + h2 * j;
-  a += dt * j;
-}
-[[gnu::always_inline]] inline void correct_values(double& q, double& v, double& a, double& j, double a_new, double kq,
-                                                  double kv, double kj) {  // FLOPS: 7
-  const double da = a_new - a;
-  q += kq * da;
-  v += kv * da;
-  a = a_new;
-  j += kj * da;
-}
 [[gnu::always_inline]] inline void predict_at(std::size_t i, double* __restrict q, double* __restrict v,
                                               double* __restrict a, const double* __restrict j, double dt, double h2,
                                               double h3) {
@@ -125,7 +110,8 @@ void Gear3::correct(double dt) { correct(dt, DiskRange::all(a_.empty() ? 0 : a_[
 // the number of channels known only at run time.
 template <std::size_t NC>
 void Gear3::predict_listed(double dt, const DiskRange& disks) {
-  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
+  const gear3::Steps steps(dt);
+  const double h2 = steps.h2, h3 = steps.h3;
   const std::size_t nc = NC ? NC : arrays_.size();
   for (std::size_t k = 0; k < disks.count; ++k) {
     const std::size_t i = disks.index[k];
@@ -136,7 +122,8 @@ void Gear3::predict_listed(double dt, const DiskRange& disks) {
 
 template <std::size_t NC>
 void Gear3::correct_listed(double dt, const DiskRange& disks) {
-  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
+  const gear3::Steps steps(dt);
+  const double kq = steps.kq, kv = steps.kv, kj = steps.kj;
   const std::size_t nc = NC ? NC : arrays_.size();
   for (std::size_t k = 0; k < disks.count; ++k) {
     const std::size_t i = disks.index[k];
@@ -149,7 +136,8 @@ void Gear3::predict(double dt, const DiskRange& disks) {
   if (DiskRange list; disks.listed(list)) {
     return with_channel_count(arrays_.size(), [&](auto nc) { predict_listed<decltype(nc)::value>(dt, list); });
   }
-  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
+  const gear3::Steps steps(dt);
+  const double h2 = steps.h2, h3 = steps.h3;
   for (const Arrays& m : arrays_) predict_all(disks.count, m.q, m.v, m.a, m.j, dt, h2, h3);
 }
 
@@ -157,13 +145,15 @@ void Gear3::correct(double dt, const DiskRange& disks) {
   if (DiskRange list; disks.listed(list)) {
     return with_channel_count(arrays_.size(), [&](auto nc) { correct_listed<decltype(nc)::value>(dt, list); });
   }
-  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
+  const gear3::Steps steps(dt);
+  const double kq = steps.kq, kv = steps.kv, kj = steps.kj;
   for (const Arrays& m : arrays_) correct_all(disks.count, m.q, m.v, m.a, m.j, m.a_new, kq, kv, kj);
 }
 
 void Gear3::correct_wrap_predict(double dt, double L, double* x_corrected) {
-  const double kq = c0 * dt * dt / 2.0, kv = c1 * dt / 2.0, kj = c3 * 3.0 / dt;
-  const double h2 = dt * dt / 2.0, h3 = dt * dt * dt / 6.0;
+  const gear3::Steps steps(dt);
+  const double kq = steps.kq, kv = steps.kv, kj = steps.kj;
+  const double h2 = steps.h2, h3 = steps.h3;
   const std::size_t n = a_.empty() ? 0 : a_[0].size();
   for (std::size_t c = 0; c < arrays_.size(); ++c) {
     const Arrays& m = arrays_[c];

@@ -7,6 +7,8 @@
 #include "libsim/forces/base_term.hpp"
 #include "libsim/forces/gravity_term.hpp"
 #include "libsim/forces/pair_term.hpp"
+#include "libsim/integrate/gear3.hpp"
+#include "libsim/run/active_step.hpp"
 
 namespace granflow::sim {
 
@@ -31,6 +33,11 @@ void with_law(const Scene& s, F&& f) {
 
 }  // namespace
 
+Composition::Composition() = default;
+Composition::Composition(Composition&&) noexcept = default;
+Composition& Composition::operator=(Composition&&) noexcept = default;
+Composition::~Composition() = default;
+
 Composition compose(const Scene& scene) {
   Composition out;
   out.integrator = make_integrator(scene.integrator);
@@ -44,16 +51,23 @@ Composition compose(const Scene& scene) {
   with_law(scene, [&](const auto& law) {
     using L = std::decay_t<decltype(law)>;
     out.law_name = L::name();
+    BaseTerm<L>* base = nullptr;
+    PairTerm<L>* pairs = nullptr;
     if (scene.effects.base) {
-      out.terms.push_back(std::make_unique<BaseTerm<L>>(law, scene.base(), n));
-      out.base = out.terms.back().get();
+      auto b = std::make_unique<BaseTerm<L>>(law, scene.base(), n);
+      out.base = base = b.get();
+      out.terms.push_back(std::move(b));
     }
     if (scene.effects.pairs && n > 1) {
       auto p = std::make_unique<PairTerm<L>>(law, scene.L(), scene.skin);
       out.pair_list = &p->list();
-      out.pairs = p.get();
+      out.pairs = pairs = p.get();
       out.terms.push_back(std::move(p));
     }
+    // The few-disk step is composed from these very terms and gear3's own
+    // per-disk functions; other integrators step through the passes.
+    if (const auto* gear = dynamic_cast<const Gear3*>(out.integrator.get()))
+      out.active_step = std::make_unique<Gear3ActiveStep<L>>(*gear, base, pairs, scene.dt, n);
   });
   return out;
 }

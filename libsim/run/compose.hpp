@@ -13,6 +13,7 @@
 
 namespace granflow::sim {
 
+class ActiveStep;
 class GravityTerm;
 class PairList;
 
@@ -24,6 +25,12 @@ struct Composition {
   PairList* pair_list = nullptr;
   std::unique_ptr<Integrator> integrator;
   std::string law_name;        // e.g. "normal=paper,tangential=paper,spin"
+  // A lone active disk's step taken whole (gear3 with the base; else null).
+  std::unique_ptr<ActiveStep> active_step;
+  Composition();
+  Composition(Composition&&) noexcept;
+  Composition& operator=(Composition&&) noexcept;
+  ~Composition();
 };
 
 Composition compose(const Scene& scene);

@@ -82,6 +82,7 @@ struct FlightCounters {
   std::int64_t frees = 0, wakes = 0;    // transitions
   std::int64_t clock_jumps = 0;         // jumps of the clock with no disk active
   std::int64_t active_steps = 0;        // steps taken with at least one disk stepped
+  std::int64_t whole_steps = 0;         // of those, of one or two disks taken whole (run/active_step.hpp)
   std::int64_t tries = 0;               // attempts to free a disk (a plan of its flight each)
   std::int64_t tries_blocked = 0;       // of those, failed: an active disk close by, or a limit already passed
   std::int64_t tries_short = 0;         // failed: the flight would end within kMinHorizon steps

@@ -8,6 +8,7 @@
 #include "libsim/core/errors.hpp"
 #include "libsim/forces/gravity_term.hpp"
 #include "libsim/integrate/stability.hpp"
+#include "libsim/run/active_step.hpp"
 #include "libsim/scene/initial.hpp"
 
 namespace granflow::sim {
@@ -324,19 +325,30 @@ void Run::step_active(std::int64_t limit) {
   const double *y = state_.y.data(), *vx = state_.vx.data(), *vy = state_.vy.data();
   const ActiveDisks on{disks, flight_.is_active(), touched};
   auto& c = flight_.counters();
+  // One or two disks (92% of fig2's stepped steps): their step taken whole,
+  // the same operations with the values in registers (run/active_step.hpp).
+  DiskRange few_disks;
+  ActiveStep* const few = disks.count <= 2 && disks.listed(few_disks) && composition_.active_step &&
+                                  composition_.active_step->channels() == (spin ? 3u : 2u)
+                              ? composition_.active_step.get()
+                              : nullptr;
   do {
     const std::int64_t next = state_.step + 1;
-    disks.for_each([&](std::size_t i) {  // one pass: what the step reads fresh
-      x_prev_[i] = x[i];
-      accel_.ax[i] = g_x;
-      accel_.ay[i] = g_y;
-      if (spin) accel_.alpha[i] = 0.0;
-      touched[i] = 0;
-    });
-    composition_.integrator->predict(dt, disks);
-    for (auto& t : composition_.terms)
-      if (t.get() != gravity) t->add_on(state_, accel_, next, on);
-    composition_.integrator->correct(dt, disks);
+    if (few) {
+      few->step(few_disks.index, disks.count, next, g_x, g_y, L, accel_, x_prev_.data(), touched);
+    } else {
+      disks.for_each([&](std::size_t i) {  // one pass: what the step reads fresh
+        x_prev_[i] = x[i];
+        accel_.ax[i] = g_x;
+        accel_.ay[i] = g_y;
+        if (spin) accel_.alpha[i] = 0.0;
+        touched[i] = 0;
+      });
+      composition_.integrator->predict(dt, disks);
+      for (auto& t : composition_.terms)
+        if (t.get() != gravity) t->add_on(state_, accel_, next, on);
+      composition_.integrator->correct(dt, disks);
+    }
     state_.step = next;
     std::int64_t in_contact = 0;
     // The wrap, the crossings and the schedule's test of the pair list (has an
@@ -351,6 +363,7 @@ void Run::step_active(std::int64_t limit) {
       list_out |= list.outside(i, xi, y[i], vx[i], vy[i]);
     });
     ++c.active_steps;
+    c.whole_steps += few != nullptr;
     c.active_disk_steps += static_cast<std::int64_t>(disks.count);
     c.contact_disk_steps += in_contact;
     flight_.after_step(next, list.valid ? (list_out ? FreeFlight::ListState::out : FreeFlight::ListState::within)

@@ -1,6 +1,7 @@
 add_executable(test_sim test_contact.cpp test_dynamics.cpp test_periodic.cpp test_effects.cpp test_scene.cpp
   test_cli.cpp test_probe.cpp test_run_file.cpp test_lammps.cpp test_resume.cpp test_random.cpp
-  test_stability.cpp test_free_flight.cpp test_thermo.cpp test_base_lanes.cpp)
+  test_stability.cpp test_free_flight.cpp test_thermo.cpp test_base_lanes.cpp
+  test_active_step.cpp)
 target_link_libraries(test_sim PRIVATE granflow::sim GTest::gtest_main)
 target_sources(test_sim PRIVATE test_hard_cases.cpp)
 target_compile_definitions(test_sim PRIVATE GRANFLOW_BIN="$<TARGET_FILE:granflow>"
