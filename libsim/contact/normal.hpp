@@ -21,7 +21,7 @@ struct NormalPaper {
   static constexpr std::string_view name = "paper";
   static constexpr std::string_view help = "F_n as written, may pull";
   template <class T>
-  static T force(const Coefficients& c, T overlap, T v_n) {
+  [[gnu::always_inline]] static T force(const Coefficients& c, T overlap, T v_n) {
     return -c.k_n * overlap + c.eta_n * v_n;  // FLOPS: 3
   }
 };
@@ -32,7 +32,7 @@ struct NormalRepulsive {
   static constexpr std::string_view help = "F_n clamped to push only";
   using Linear = NormalPaper;  // the clamp acts only where the contact ends
   template <class T>
-  static T force(const Coefficients& c, T overlap, T v_n) {
+  [[gnu::always_inline]] static T force(const Coefficients& c, T overlap, T v_n) {
     return min_of(-c.k_n * overlap + c.eta_n * v_n, 0.0);
   }
 };

@@ -31,7 +31,7 @@ struct TangentialTrial {
   T h_t, cap;
 };
 template <class T>
-inline TangentialTrial<T> tangential_trial(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
+[[gnu::always_inline]] inline TangentialTrial<T> tangential_trial(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
   using std::abs;
   u_t = u_t + v_t * dt;
   return {c.k_t * u_t + c.eta_t * v_t, c.mu * abs(F_n)};
@@ -44,7 +44,7 @@ struct TangentialPaper {
   static constexpr bool kFriction = true;
   static constexpr bool kNeedsStiffness = false;
   template <class T>
-  static T force(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
+  [[gnu::always_inline]] static T force(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
     using std::abs, std::copysign;
     const auto [h_t, cap] = tangential_trial(c, F_n, v_t, u_t, dt);
     return pick(abs(h_t) <= cap, h_t, copysign(cap, h_t));
@@ -60,7 +60,7 @@ struct TangentialCapped {
   static constexpr bool kNeedsStiffness = true;  // the reset divides by k_t: the scene refuses k_t = 0
   using Linear = TangentialPaper;                // a sticking contact never reaches the cap
   template <class T>
-  static T force(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
+  [[gnu::always_inline]] static T force(const Coefficients& c, T F_n, T v_t, T& u_t, double dt) {
     using std::abs, std::copysign;
     const auto [h_t, cap] = tangential_trial(c, F_n, v_t, u_t, dt);
     const auto sticks = abs(h_t) <= cap;

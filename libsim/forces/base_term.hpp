@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "libsim/base/rough_base.hpp"
@@ -17,7 +18,8 @@ namespace granflow::sim {
 template <class Law>
 class BaseTerm final : public ForceTerm {
  public:
-  BaseTerm(const Law& law, const RoughBase& base, std::size_t n) : law_(law), base_(base) {
+  BaseTerm(const Law& law, const RoughBase& base, std::size_t n)
+      : law_(law), base_(base), k0_seen_(n, std::numeric_limits<double>::quiet_NaN()) {
     if constexpr (Law::kHistory) {
       key_.assign(2 * n, -1);
       u_t_.assign(2 * n, 0.0);
@@ -112,7 +114,16 @@ class BaseTerm final : public ForceTerm {
     // the chain from the predicted x to the force has no integer round trip;
     // the integer is for the history's key alone, off that chain. Same bits:
     // double(k0 + c) is k0d + c exactly.
-    const double k0d = std::floor(xi * inv_spacing_);
+    //
+    // The floor is kept per disk (a disk stays over the same two glued disks
+    // for thousands of steps) and taken from there where it is unchanged: the
+    // distances then wait on the predicted x alone, not on the product and the
+    // floor, and the test is a branch the CPU predicts. The same value either way.
+    double k0d = k0_seen_[i];
+    if (const double k0_now = std::floor(xi * inv_spacing_); k0_now != k0d) [[unlikely]] {
+      k0d = k0_now;
+      k0_seen_[i] = k0_now;
+    }
     [[maybe_unused]] const std::int64_t k0 = static_cast<std::int64_t>(k0d);
     // Below the bumps' tops most disks still touch neither glued disk (a
     // dense flow hops over them): both distances first, and such a disk
@@ -312,6 +323,9 @@ class BaseTerm final : public ForceTerm {
   bool lanes_ = true;
   double spacing_ = base_.spacing();
   double inv_spacing_ = 1.0 / spacing_;
+  // Each disk's last floor(x / spacing) (NaN: none yet). A cache, not state:
+  // any value gives the same contacts, so it is not checkpointed.
+  std::vector<double> k0_seen_;
   ContactStats stats_;
   std::vector<std::int32_t> key_;   // glued disk of each of the two slots, -1 if none
   std::vector<double> u_t_;

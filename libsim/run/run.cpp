@@ -356,8 +356,10 @@ void Run::step_active(std::int64_t limit) {
     const FreeFlight::ListCheck list = flight_.list_check(next);
     bool list_out = false;
     disks.for_each([&](std::size_t i) {
-      const double xi = into_box(x[i], L);
-      x[i] = xi;
+      // A whole step wrapped x itself: storing it again would put this pass
+      // on the chain to the next step's predictor.
+      const double xi = few ? x[i] : into_box(x[i], L);
+      if (!few) x[i] = xi;
       if ((x_prev_[i] < x_f) != (xi < x_f)) crossings_.check_move(i, x_prev_[i], xi, next, dt);
       in_contact += touched[i];
       list_out |= list.outside(i, xi, y[i], vx[i], vy[i]);
