@@ -107,9 +107,7 @@ class PairTerm final : public ForceTerm {
       for (std::uint32_t e = row[i]; e < row[i + 1]; ++e) {
         const std::uint32_t j = nbr[e];
         if (!active.is_active[j]) continue;
-        double rx = x[j] - x[i];
-        rx = rx > half ? rx - L : rx;
-        rx = rx < -half ? rx + L : rx;
+        const double rx = min_image_x(x[j] - x[i], half, L);
         const double ry = y[j] - y[i];
         const double r2 = rx * rx + ry * ry;
         if (r2 >= kDiameter * kDiameter) continue;
@@ -139,6 +137,21 @@ class PairTerm final : public ForceTerm {
     }
     return f;
   }
+  // A touching pair's force on the sums of its two disks: +f on i, -f on j,
+  // and the same torque on both (docs/model.md); alpha_i, alpha_j are read
+  // only by a law with spin. The one place these sums are taken.
+  [[gnu::always_inline]] static void add_to_sums(const contact::ContactForce& f, double& ax_i, double& ay_i,
+                                                 double& ax_j, double& ay_j, [[maybe_unused]] double* alpha_i,
+                                                 [[maybe_unused]] double* alpha_j) {
+    ax_i += f.fx / kMass;
+    ay_i += f.fy / kMass;
+    ax_j -= f.fx / kMass;
+    ay_j -= f.fy / kMass;
+    if constexpr (Law::kSpin) {
+      *alpha_i += f.torque * kInvInertia;
+      *alpha_j += f.torque * kInvInertia;
+    }
+  }
   void count_contacts(std::int64_t contacts, double max_overlap) {
     stats_.contacts += contacts;
     stats_.max_overlap = max_overlap;
@@ -159,9 +172,7 @@ class PairTerm final : public ForceTerm {
     r2_.resize(pairs);
     double* __restrict r2 = r2_.data();
     for (std::size_t k = 0; k < pairs; ++k) {  // FLOPS: 5
-      double rx = x[nbr[k]] - x[owner[k]];
-      rx = rx > half ? rx - L : rx;  // minimum image in x
-      rx = rx < -half ? rx + L : rx;
+      const double rx = min_image_x(x[nbr[k]] - x[owner[k]], half, L);
       const double ry = y[nbr[k]] - y[owner[k]];
       r2[k] = rx * rx + ry * ry;
     }
@@ -171,9 +182,7 @@ class PairTerm final : public ForceTerm {
     for (std::size_t k = 0; k < pairs; ++k) {
       if (r2[k] >= kDiameter * kDiameter) continue;
       const std::uint32_t i = owner[k], j = nbr[k];
-      double rx = x[j] - x[i];
-      rx = rx > half ? rx - L : rx;
-      rx = rx < -half ? rx + L : rx;
+      const double rx = min_image_x(x[j] - x[i], half, L);
       const double ry = y[j] - y[i];
       touch(s, a, step, kClose ? entry[k] : k, i, j, rx, ry, r2[k], max_overlap);
       ++contacts;
@@ -188,14 +197,8 @@ class PairTerm final : public ForceTerm {
     double omega_sum = 0.0;
     if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
     const contact::ContactForce f = contact_of(step, e, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum);
-    a.ax[i] += f.fx / kMass;
-    a.ay[i] += f.fy / kMass;
-    a.ax[j] -= f.fx / kMass;
-    a.ay[j] -= f.fy / kMass;
-    if constexpr (Law::kSpin) {
-      a.alpha[i] += f.torque * kInvInertia;
-      a.alpha[j] += f.torque * kInvInertia;  // same sign on both disks (docs/model.md)
-    }
+    if constexpr (Law::kSpin) add_to_sums(f, a.ax[i], a.ay[i], a.ax[j], a.ay[j], &a.alpha[i], &a.alpha[j]);
+    else add_to_sums(f, a.ax[i], a.ay[i], a.ax[j], a.ay[j], nullptr, nullptr);
     max_overlap = std::max(max_overlap, f.overlap);
   }
 

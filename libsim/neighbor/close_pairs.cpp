@@ -35,9 +35,7 @@ bool ClosePairs::update(PairList& list, const State& s) {
   owner_.clear();
   neighbour_.clear();
   for (std::size_t e = 0; e < pairs; ++e) {
-    double rx = x[nbr[e]] - x[owner[e]];
-    rx = rx > half ? rx - L : rx;  // minimum image in x, as the pair pass folds it
-    rx = rx < -half ? rx + L : rx;
+    const double rx = min_image_x(x[nbr[e]] - x[owner[e]], half, L);  // as the pair pass folds it
     const double ry = y[nbr[e]] - y[owner[e]];
     if (rx * rx + ry * ry < reach2) {
       entry_.push_back(static_cast<std::uint32_t>(e));

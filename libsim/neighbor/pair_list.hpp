@@ -23,6 +23,13 @@
 
 namespace granflow::sim {
 
+// r_j - r_i in x of two disks in [0, L) to the nearest image (half = L / 2):
+// the one fold every pair loop takes, so each finds the same r_ij to the bit.
+[[gnu::always_inline]] inline double min_image_x(double rx, double half, double L) {
+  rx = rx > half ? rx - L : rx;
+  return rx < -half ? rx + L : rx;
+}
+
 // Per-pair data that follows the pairs through a rebuild.
 class PairStore {
  public:

@@ -126,9 +126,7 @@ class Gear3ActiveStep final : public ActiveStep {
     if (oi == 2) return;  // not listed together: they cannot touch
     const std::size_t oj = 1 - oi;
     const double half = 0.5 * L;
-    double rx = q[oj][0] - q[oi][0];
-    rx = rx > half ? rx - L : rx;
-    rx = rx < -half ? rx + L : rx;
+    const double rx = min_image_x(q[oj][0] - q[oi][0], half, L);
     const double ry = q[oj][1] - q[oi][1];
     const double r2 = rx * rx + ry * ry;
     if (r2 >= kDiameter * kDiameter) return;
@@ -136,14 +134,8 @@ class Gear3ActiveStep final : public ActiveStep {
     if constexpr (Law::kSpin) omega_sum = v[oi][kChannels - 1] + v[oj][kChannels - 1];
     const contact::ContactForce f =
         pairs_->contact_of(step, e, rx, ry, r2, v[oj][0] - v[oi][0], v[oj][1] - v[oi][1], omega_sum);
-    an[oi][0] += f.fx / kMass;
-    an[oi][1] += f.fy / kMass;
-    an[oj][0] -= f.fx / kMass;
-    an[oj][1] -= f.fy / kMass;
-    if constexpr (Law::kSpin) {
-      an[oi][kChannels - 1] += f.torque * kInvInertia;
-      an[oj][kChannels - 1] += f.torque * kInvInertia;
-    }
+    PairTerm<Law>::add_to_sums(f, an[oi][0], an[oi][1], an[oj][0], an[oj][1], &an[oi][kChannels - 1],
+                               &an[oj][kChannels - 1]);
     t[0] = t[1] = 1;
     pairs_->count_contacts(1, std::max(pairs_->stats().max_overlap, f.overlap));
   }

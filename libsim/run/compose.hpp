@@ -25,7 +25,7 @@ struct Composition {
   PairList* pair_list = nullptr;
   std::unique_ptr<Integrator> integrator;
   std::string law_name;        // e.g. "normal=paper,tangential=paper,spin"
-  // A lone active disk's step taken whole (gear3 with the base; else null).
+  // The step of one or two active disks taken whole (gear3; else null).
   std::unique_ptr<ActiveStep> active_step;
   Composition();
   Composition(Composition&&) noexcept;
