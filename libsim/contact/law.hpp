@@ -51,21 +51,28 @@ using ContactForce = ContactForceOf<double>;
 template <class L, class T>
 [[gnu::always_inline]] inline ContactForceOf<T> evaluate(const L& law, T rx, T ry, T r2, T dvx, T dvy, [[maybe_unused]] T omega_sum,
                                   [[maybe_unused]] T& u_t) {
-  using std::sqrt;
+  using std::sqrt, std::abs;
   ContactForceOf<T> f;
   const T r = sqrt(r2);  // the one sqrt, paid only by touching pairs
   const T inv_r = 1.0 / r;
   const T nx = rx * inv_r, ny = ry * inv_r;
-  const T v_n = dvx * nx + dvy * ny;
+  // v_n and v_t go to the laws as r_ij . dv and r_ij x dv beside 1 / |r_ij|
+  // (normal.hpp, tangential.hpp): those products then leave the contact's
+  // chain, and a contact's force is 22% quicker from r_ij to F (fig2 5% over
+  // ten seeds, docs/performance.md). The rounding differs from dv . n and
+  // dv . t (new bits for every run with contacts), the law does not.
+  const T dot = dvx * rx + dvy * ry;
   f.overlap = kDiameter - r;
-  f.F_n = L::normal_model::force(law.c, f.overlap, v_n);
+  f.F_n = L::normal_model::force(law.c, f.overlap, dot, inv_r);
   f.fx = f.F_n * nx;
   f.fy = f.F_n * ny;
   if constexpr (L::tangential_model::kFriction) {
-    const T tx = -ny, ty = nx;  // t = (-n_y, n_x)
-    T v_t = dvx * tx + dvy * ty;
-    if constexpr (L::kSpin) v_t = v_t - kRadius * omega_sum;
-    f.F_t = L::tangential_model::force(law.c, f.F_n, v_t, u_t, law.dt);
+    const T tx = -ny, ty = nx;            // t = (-n_y, n_x)
+    const T cross = dvy * rx - dvx * ry;  // r_ij x dv: v_t = dv . t = cross / |r_ij| (less the spin)
+    T w{0.0};  // the disks' spin at the contact, taken off v_t
+    if constexpr (L::kSpin) w = kRadius * omega_sum;
+    const T cap = law.c.mu * abs(f.F_n);
+    f.F_t = L::tangential_model::force(law.c, cap, cross, inv_r, w, u_t, law.dt);
     f.fx = f.fx + f.F_t * tx;
     f.fy = f.fy + f.F_t * ty;
     f.torque = kRadius * f.F_t;

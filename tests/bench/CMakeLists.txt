@@ -1,5 +1,5 @@
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
-  add_executable(bench_engine bench_pair_list.cpp)
+  add_executable(bench_engine bench_pair_list.cpp bench_contact.cpp)
   target_link_libraries(bench_engine PRIVATE granflow::sim benchmark::benchmark)
 endif()

@@ -1,5 +1,6 @@
 // Google Benchmark: the pair-list build scales linearly with n, and disks far
 // above the base cost nothing extra. Run: build/tests/bench/bench_engine
+// (bench_contact.cpp: one contact's force, as a chain and in a stream)
 #include <benchmark/benchmark.h>
 
 #include "libsim/core/random.hpp"

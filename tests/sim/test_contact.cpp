@@ -8,6 +8,7 @@
 
 #include "libsim/contact/analytic.hpp"
 #include "libsim/contact/law.hpp"
+#include "libsim/core/random.hpp"
 #include "libsim/run/run.hpp"
 #include "scenes.hpp"
 
@@ -126,6 +127,60 @@ TEST(ContactLaw, TangentialRespectsCoulombCapAndCappedResetsHistory) {
   }
   EXPECT_NEAR(u_paper, v_t * dt * 2000, 1e-12);  // as written: keeps growing
   EXPECT_NEAR(c.k_t * u_capped + c.eta_t * v_t, c.mu * std::abs(F_n), 1e-9);  // capped: |h_t| = mu |F_n|
+}
+
+// evaluate() forms v_n, v_t and h_t from r_ij . dv, r_ij x dv and 1 / |r_ij|
+// (off the contact's chain); this is the law as docs/model.md writes it, with
+// n and t: the two agree to round-off on random contacts, sliding and
+// sticking, for each law and each sign of omega.
+template <class Law>
+void expect_law_as_written(double mu) {
+  Coefficients c;
+  c.mu = mu;
+  const Law law{c, 1e-4};
+  sim::Random rng(77);
+  auto in = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
+  int slid = 0, stuck = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double phi = in(0.0, 2.0 * std::numbers::pi), r_drawn = in(0.97, 0.9999);
+    const double rx = r_drawn * std::cos(phi), ry = r_drawn * std::sin(phi), r = std::sqrt(rx * rx + ry * ry);
+    const double dvx = in(-2.0, 2.0), dvy = in(-2.0, 2.0), omega_sum = in(-5.0, 5.0), u0 = in(-3e-2, 3e-2);
+    double u = u0;
+    const auto f = sim::contact::evaluate(law, rx, ry, rx * rx + ry * ry, dvx, dvy, omega_sum, u);
+    // As written: n = r_ij / |r_ij|, t = (-n_y, n_x), v_t = dv . t - (d/2) omega_sum.
+    const double nx = rx / r, ny = ry / r, tx = -ny, ty = nx;
+    const double v_n = dvx * nx + dvy * ny;
+    const double F_n = Law::normal_model::force(c, 1.0 - r, v_n);
+    double fx = F_n * nx, fy = F_n * ny, F_t = 0.0, u_w = u0;
+    if constexpr (Law::tangential_model::kFriction) {
+      const double v_t = dvx * tx + dvy * ty - (Law::kSpin ? 0.5 * omega_sum : 0.0);
+      F_t = Law::tangential_model::force(c, F_n, v_t, u_w, law.dt);
+      fx += F_t * tx;
+      fy += F_t * ty;
+      (std::abs(F_t) < c.mu * std::abs(F_n) * (1 - 1e-9) ? stuck : slid) += 1;
+    }
+    // Round-off on the terms' size: F_n is a difference of k_n overlap and eta_n v_n.
+    const double scale = c.k_n * (1.0 - r) + c.eta_n * std::abs(v_n) + std::abs(F_t) + 1.0;
+    ASSERT_NEAR(f.F_n, F_n, 1e-12 * scale) << k;
+    ASSERT_NEAR(f.F_t, F_t, 1e-12 * scale) << k;
+    ASSERT_NEAR(f.fx, fx, 1e-12 * scale) << k;
+    ASSERT_NEAR(f.fy, fy, 1e-12 * scale) << k;
+    ASSERT_NEAR(u, u_w, 1e-15) << k;
+    ASSERT_EQ(f.overlap, 1.0 - r) << k;
+  }
+  if constexpr (Law::tangential_model::kFriction) {
+    EXPECT_GT(slid, 100);
+    EXPECT_GT(stuck, 100);
+  }
+}
+
+TEST(ContactLaw, EvaluateIsTheLawAsWrittenToRoundOff) {
+  using namespace sim::contact;
+  expect_law_as_written<Law<NormalPaper, TangentialPaper, true>>(0.5);
+  expect_law_as_written<Law<NormalPaper, TangentialPaper, false>>(0.5);
+  expect_law_as_written<Law<NormalRepulsive, TangentialCapped, true>>(0.05);
+  expect_law_as_written<Law<NormalPaper, TangentialCapped, false>>(0.05);
+  expect_law_as_written<Law<NormalPaper, TangentialNone, false>>(0.5);
 }
 
 struct RestitutionCase {

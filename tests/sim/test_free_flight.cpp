@@ -444,13 +444,15 @@ TEST(FreeFlight, FusedStepsInsideADenseWindowAreTheStepsOneByOne) {
 // schedule reads no position between them): the same bits one call at a time.
 TEST(FreeFlight, FusedStepsOfADensePileAreTheStepsOneByOne) {
   const std::vector<std::string> pile{"scene.n_s=5", "scene.rho=5", "scene.alpha=10", "scene.sin_theta=0",
-                                      "scene.t_end=50"};
+                                      "scene.t_end=100"};
   sim::Run chunked(with_mode(pile, "jump")), one_by_one(with_mode(pile, "jump"));
   chunked.run(nullptr, {});
   while (one_by_one.state().step < chunked.state().step) one_by_one.step();
   EXPECT_TRUE(same_bits(chunked.state(), one_by_one.state()));
   const sim::FlightCounters& c = chunked.free_flight()->counters();
-  // Once it has settled every disk is stepped and touching something: most of the run went fused.
+  // Once it has settled every disk is stepped and touching something: most of
+  // the run went fused. The pile settles in about t = 50 (89.8% of the
+  // disk-steps by then were in contact, 95% by t = 100).
   EXPECT_GT(c.active_disk_steps, 25 * chunked.state().step * 9 / 10);
   EXPECT_GT(c.contact_disk_steps, c.active_disk_steps * 9 / 10);
   EXPECT_EQ(c.contact_disk_steps, one_by_one.free_flight()->counters().contact_disk_steps);

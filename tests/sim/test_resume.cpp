@@ -313,15 +313,20 @@ TEST(InitialFrom, ANewSceneStartsFromARunsFinalState) {
     EXPECT_EQ(omega[i], src.final_omega[i]);
   }
   EXPECT_EQ(sim::read_run_file(b).scene.at("initial.from"), a);
-  // Twice the length (rho 0.25): x scaled by L / L_run, the rest kept.
-  const std::string c = dir + "/c.h5";
-  ASSERT_EQ(test::granflow("run --set initial.from=" + a + " --set scene.n=10 --set scene.n_s=40 --set scene.t_end=1 -q -o " + c).code, 0);
-  const double scale = sim::read_run_file(c).L / src.L;
+  // Twice the length (rho 0.25): x scaled by L / L_run, the rest kept. From
+  // a run's state early in the fall, every disk above the base: a disk that
+  // rests on the base lands elsewhere on its bumps when x is scaled, and may
+  // overlap a glued disk (which is refused, as below for disks).
+  const std::string early = dir + "/early.h5", c = dir + "/c.h5";
+  ASSERT_EQ(test::granflow("run --set scene.rho=0.5 --set scene.t_end=0.2 -q -o " + early).code, 0);
+  const sim::RunData src_early = sim::read_run_file(early);
+  ASSERT_EQ(test::granflow("run --set initial.from=" + early + " --set scene.n=10 --set scene.n_s=40 --set scene.t_end=1 -q -o " + c).code, 0);
+  const double scale = sim::read_run_file(c).L / src_early.L;
   EXPECT_EQ(scale, 2.0);
   const auto pos_c = frame0(c, "position");
   for (std::size_t i = 0; i < 10; ++i) {
-    EXPECT_EQ(pos_c[2 * i], src.final_x[i] * scale);
-    EXPECT_EQ(pos_c[2 * i + 1], src.final_y[i]);
+    EXPECT_EQ(pos_c[2 * i], src_early.final_x[i] * scale);
+    EXPECT_EQ(pos_c[2 * i + 1], src_early.final_y[i]);
   }
   // What cannot start from it, each with its reason.
   auto r = test::granflow("run --set initial.from=" + a + " --set scene.t_end=1 -q -o " + dir + "/x.h5");
@@ -332,7 +337,7 @@ TEST(InitialFrom, ANewSceneStartsFromARunsFinalState) {
                      dir + "/x.h5");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.output, "granflow run: error: initial.from = " + a +
-                          ": with x scaled by L / L_run = 0.5, disks 4 and 7 overlap by 0.2011 d (more than 0.01 d); "
+                          ": with x scaled by L / L_run = 0.5, disks 5 and 9 overlap by 0.2108 d (more than 0.01 d); "
                           "start from a more dilute run or keep its n_s\n");
   r = test::granflow("run --set initial.from=" + dir + "/none.h5 --set scene.t_end=1 -q -o " + dir + "/x.h5");
   EXPECT_EQ(r.code, 2);
