@@ -139,7 +139,8 @@ class PairTerm final : public ForceTerm {
   }
   // A touching pair's force on the sums of its two disks: +f on i, -f on j,
   // and the same torque on both (docs/model.md); alpha_i, alpha_j are read
-  // only by a law with spin. The one place these sums are taken.
+  // only by a law with spin. The whole step's (run/active_step.hpp) and, on
+  // the arrays, touch()'s.
   [[gnu::always_inline]] static void add_to_sums(const contact::ContactForce& f, double& ax_i, double& ay_i,
                                                  double& ax_j, double& ay_j, [[maybe_unused]] double* alpha_i,
                                                  [[maybe_unused]] double* alpha_j) {
@@ -197,8 +198,17 @@ class PairTerm final : public ForceTerm {
     double omega_sum = 0.0;
     if constexpr (Law::kSpin) omega_sum = s.omega[i] + s.omega[j];
     const contact::ContactForce f = contact_of(step, e, rx, ry, r2, s.vx[j] - s.vx[i], s.vy[j] - s.vy[i], omega_sum);
-    if constexpr (Law::kSpin) add_to_sums(f, a.ax[i], a.ay[i], a.ax[j], a.ay[j], &a.alpha[i], &a.alpha[j]);
-    else add_to_sums(f, a.ax[i], a.ay[i], a.ax[j], a.ay[j], nullptr, nullptr);
+    // add_to_sums' sums, written on the arrays themselves: through its
+    // references fig4 ran 1.8% slower (seeds 1 and 2, two rounds on each
+    // core, docs/performance.md); the same operations in the same order.
+    a.ax[i] += f.fx / kMass;
+    a.ay[i] += f.fy / kMass;
+    a.ax[j] -= f.fx / kMass;
+    a.ay[j] -= f.fy / kMass;
+    if constexpr (Law::kSpin) {
+      a.alpha[i] += f.torque * kInvInertia;
+      a.alpha[j] += f.torque * kInvInertia;  // same sign on both disks (docs/model.md)
+    }
     max_overlap = std::max(max_overlap, f.overlap);
   }
 
