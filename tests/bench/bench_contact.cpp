@@ -9,6 +9,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "libsim/contact/law.hpp"
@@ -43,7 +45,7 @@ void ContactStream(benchmark::State& st) {
   std::vector<double> rx(kN), ry(kN), dvx(kN), dvy(kN), om(kN), u(kN, 0.0);
   sim::Random rng(5);
   for (std::size_t k = 0; k < kN; ++k) {
-    const double phi = 6.283185307179586 * rng.uniform(), r = 0.97 + 0.03 * rng.uniform();
+    const double phi = 2.0 * std::numbers::pi * rng.uniform(), r = 0.97 + 0.03 * rng.uniform();
     rx[k] = r * std::cos(phi);
     ry[k] = r * std::sin(phi);
     dvx[k] = rng.uniform() - 0.5;
